@@ -1,0 +1,36 @@
+//! `furrow verify`: closed-form cases with errors against tolerances.
+
+use std::process::ExitCode;
+
+use anyhow::Result;
+use furrow_core::verify;
+
+/// Runs the cases; exit code 1 if any fails.
+pub fn run(quick: bool, json: bool, case: Option<&str>) -> Result<ExitCode> {
+    let results = verify::run(case, quick).map_err(anyhow::Error::msg)?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&results)?);
+    } else {
+        println!(
+            "{:<34} {:>6} {:>12} {:>12}  detail",
+            "case", "result", "error", "tolerance"
+        );
+        for r in &results {
+            println!(
+                "{:<34} {:>6} {:>12.4e} {:>12.4e}  {}",
+                r.case,
+                if r.passed { "pass" } else { "FAIL" },
+                r.error,
+                r.tolerance,
+                r.detail
+            );
+        }
+        let failed = results.iter().filter(|r| !r.passed).count();
+        println!("{} passed, {} failed", results.len() - failed, failed);
+    }
+    Ok(if results.iter().all(|r| r.passed) {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}

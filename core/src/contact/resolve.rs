@@ -1,0 +1,402 @@
+//! Particle–solid collision and friction pass (paper §7; pipeline step 5 of brief §1).
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use super::ContactError;
+use super::friction::apply_friction;
+use super::solid::Solid;
+
+/// Extra distance (m) beyond the surface to which penetrating particles are pushed, so that
+/// they end strictly outside (φ = +1e-9 m, i.e. 1e-6 of a 1 mm element).
+pub const SURFACE_EPSILON: f64 = 1.0e-9;
+
+/// Parameters of the contact pass.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSettings {
+    /// Contact proximity, m (≥ 0): particles with φ < margin get the collision/friction velocity
+    /// update (only those with φ < 0 are also moved). Default 0.
+    #[serde(default)]
+    pub margin: f64,
+    /// Reference viscosity μ_ref, Pa·s (> 0), at which the friction coefficient equals the
+    /// material's base value (see `crate::contact::friction_coefficient`). Default 1 Pa·s.
+    #[serde(default = "default_mu_ref")]
+    pub mu_ref: f64,
+    /// Upper clamp of the viscosity-scaled friction coefficient (≥ 0, may be +inf).
+    /// Default 10 (sticks on slopes up to about 84°).
+    #[serde(default = "default_max_friction")]
+    pub max_friction: f64,
+}
+
+fn default_mu_ref() -> f64 {
+    1.0
+}
+
+fn default_max_friction() -> f64 {
+    10.0
+}
+
+impl Default for ContactSettings {
+    fn default() -> Self {
+        ContactSettings {
+            margin: 0.0,
+            mu_ref: default_mu_ref(),
+            max_friction: default_max_friction(),
+        }
+    }
+}
+
+impl ContactSettings {
+    /// Rejects a negative or non-finite margin, a non-positive or non-finite `mu_ref`, and a
+    /// negative or NaN `max_friction`.
+    pub fn validate(&self) -> Result<(), ContactError> {
+        let bad = |setting: &'static str, value: f64, reason: &'static str| {
+            ContactError::InvalidSetting {
+                setting,
+                value,
+                reason,
+            }
+        };
+        if !self.margin.is_finite() || self.margin < 0.0 {
+            return Err(bad("margin", self.margin, "must be finite and >= 0 m"));
+        }
+        if !self.mu_ref.is_finite() || self.mu_ref <= 0.0 {
+            return Err(bad(
+                "mu_ref",
+                self.mu_ref,
+                "must be a finite viscosity > 0 Pa·s",
+            ));
+        }
+        if self.max_friction.is_nan() || self.max_friction < 0.0 {
+            return Err(bad(
+                "max_friction",
+                self.max_friction,
+                "must be >= 0 (may be +inf)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Counts from one [`resolve_contacts`] pass.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactReport {
+    /// Particles within the margin of at least one solid.
+    pub contacts: usize,
+    /// Particles that were inside a solid and were moved out.
+    pub pushed: usize,
+    /// Particles that were approaching a solid (normal velocity removed).
+    pub approaching: usize,
+    /// Particles whose relative tangential velocity friction removed entirely.
+    pub stuck: usize,
+    /// Deepest penetration found, m (0 if none).
+    pub max_penetration: f64,
+}
+
+/// Collision and friction of particles against kinematic solids (paper §7, Bridson et al.
+/// 2002), at time `t` (the time the positions refer to, i.e. after advection).
+///
+/// For each particle and each solid **in slice order** (so a particle wedged between two
+/// solids feels both, deterministically):
+///
+/// 1. `(φ, n) = solid.signed_distance(x, t)`; skip if `φ ≥ margin`.
+/// 2. If `φ < 0`, push the particle out along the outward normal to the surface plus
+///    [`SURFACE_EPSILON`]: `x += (−φ + ε) n`.
+/// 3. Friction/collision velocity update [`apply_friction`] with the solid's rigid velocity at
+///    the (corrected) position and `μ_f = friction_coefficients[i] · solid.friction_scale`
+///    (the per-particle coefficients are already viscosity-scaled, see
+///    `crate::contact::friction_coefficient`).
+///
+/// `contact_normals[i]` receives `Some((n, v_solid))` of the contact with the smallest φ, for
+/// the pressure projection's normal-velocity filter, and `None` for particles in contact with
+/// no solid.
+///
+/// Particles are independent, so the result does not depend on traversal order; the plain loop
+/// could equally be a `par_iter_mut` over particles.
+///
+/// Note: Bridson friction acts only through the normal impulse Δv_N, so fluid resting on a
+/// vertical wall with no approach velocity gets no friction; viscosity (not this pass) has to
+/// hold it there.
+///
+/// # Panics
+///
+/// If the four per-particle slices do not have the same length.
+pub fn resolve_contacts(
+    solids: &[Solid],
+    t: f64,
+    positions: &mut [DVec3],
+    velocities: &mut [DVec3],
+    friction_coefficients: &[f64],
+    contact_normals: &mut [Option<(DVec3, DVec3)>],
+    settings: &ContactSettings,
+) -> ContactReport {
+    let n = positions.len();
+    assert_eq!(
+        velocities.len(),
+        n,
+        "resolve_contacts: velocities.len() != positions.len()"
+    );
+    assert_eq!(
+        friction_coefficients.len(),
+        n,
+        "resolve_contacts: friction_coefficients.len() != positions.len()"
+    );
+    assert_eq!(
+        contact_normals.len(),
+        n,
+        "resolve_contacts: contact_normals.len() != positions.len()"
+    );
+    let poses: Vec<_> = solids.iter().map(|s| s.pose_at(t)).collect();
+    let mut report = ContactReport::default();
+    for i in 0..n {
+        let mut x = positions[i];
+        let mut v = velocities[i];
+        let mut best: Option<(f64, DVec3, DVec3)> = None;
+        let (mut touched, mut pushed, mut approaching, mut stuck) = (false, false, false, false);
+        for (solid, pose) in solids.iter().zip(&poses) {
+            let (phi, normal) = solid.signed_distance_at_pose(x, pose);
+            if phi.is_nan() || phi >= settings.margin {
+                continue;
+            }
+            touched = true;
+            if phi < 0.0 {
+                x += normal * (-phi + SURFACE_EPSILON);
+                pushed = true;
+                report.max_penetration = report.max_penetration.max(-phi);
+            }
+            let v_solid = solid.point_velocity(x, t);
+            let mu_f = friction_coefficients[i] * solid.friction_scale;
+            let out = apply_friction(v, v_solid, normal, mu_f);
+            v = out.velocity;
+            approaching |= out.approaching;
+            stuck |= out.stuck;
+            if best.is_none_or(|(b, _, _)| phi < b) {
+                best = Some((phi, normal, v_solid));
+            }
+        }
+        positions[i] = x;
+        velocities[i] = v;
+        contact_normals[i] = best.map(|(_, nrm, vs)| (nrm, vs));
+        report.contacts += touched as usize;
+        report.pushed += pushed as usize;
+        report.approaching += approaching as usize;
+        report.stuck += stuck as usize;
+    }
+    report
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{BasePose, Path, SolidShape};
+
+    fn floor() -> Solid {
+        Solid::new(
+            "floor",
+            SolidShape::Plane {
+                normal: DVec3::Y,
+                offset: 0.0,
+            },
+        )
+    }
+
+    #[test]
+    fn moving_plane_pushes_particle() {
+        let plane = floor().with_path(Path::Linear {
+            velocity: DVec3::new(0.0, 1.0, 0.0),
+        });
+        // At t = 0.5 the plane is at y = 0.5; the particle at rest at y = 0.4 is inside.
+        let mut x = vec![DVec3::new(0.3, 0.4, -0.2)];
+        let mut v = vec![DVec3::ZERO];
+        let mut normals = vec![None];
+        let r = resolve_contacts(
+            &[plane],
+            0.5,
+            &mut x,
+            &mut v,
+            &[0.5],
+            &mut normals,
+            &ContactSettings::default(),
+        );
+        assert!((x[0].y - 0.5).abs() < 1e-8 && x[0].y > 0.5);
+        assert_eq!((x[0].x, x[0].z), (0.3, -0.2));
+        assert!((v[0] - DVec3::Y).length() < 1e-15);
+        assert_eq!(normals[0], Some((DVec3::Y, DVec3::Y)));
+        assert_eq!((r.contacts, r.pushed, r.approaching), (1, 1, 1));
+        assert!((r.max_penetration - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn friction_through_resolve() {
+        let mut x = vec![
+            DVec3::new(0.0, -1e-4, 0.0),
+            DVec3::new(1.0, -1e-4, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
+        let mut v = vec![DVec3::new(1.0, -0.1, 0.0); 3];
+        let mut normals = vec![None; 3];
+        let r = resolve_contacts(
+            &[floor()],
+            0.0,
+            &mut x,
+            &mut v,
+            &[0.5, 20.0, 0.5],
+            &mut normals,
+            &ContactSettings::default(),
+        );
+        assert!((v[0] - DVec3::new(0.95, 0.0, 0.0)).length() < 1e-15);
+        assert_eq!(v[1], DVec3::ZERO);
+        assert_eq!(v[2], DVec3::new(1.0, -0.1, 0.0));
+        assert_eq!(normals[2], None);
+        assert_eq!((r.contacts, r.stuck), (2, 1));
+        // A solid's friction scale multiplies the coefficient: scale 0 makes it frictionless.
+        let mut x = vec![DVec3::new(0.0, -1e-4, 0.0)];
+        let mut v = vec![DVec3::new(1.0, -0.1, 0.0)];
+        let mut normals = vec![None];
+        resolve_contacts(
+            &[floor().with_friction_scale(0.0)],
+            0.0,
+            &mut x,
+            &mut v,
+            &[20.0],
+            &mut normals,
+            &ContactSettings::default(),
+        );
+        assert_eq!(v[0], DVec3::new(1.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn margin_and_rotating_drum() {
+        // Particle just outside a spinning cylinder (axis y): within the margin it is dragged
+        // along with the surface velocity when friction is high.
+        let drum = Solid::new(
+            "drum",
+            SolidShape::Cylinder {
+                half_height: 1.0,
+                radius: 0.5,
+            },
+        )
+        .with_path(Path::Rotating {
+            axis: DVec3::Y,
+            angular_velocity: 2.0,
+            center: DVec3::ZERO,
+        });
+        let settings = ContactSettings {
+            margin: 0.01,
+            ..ContactSettings::default()
+        };
+        let x0 = DVec3::new(0.505, 0.0, 0.0);
+        let mut x = vec![x0];
+        let mut v = vec![DVec3::new(-0.2, 0.0, 0.0)];
+        let mut normals = vec![None];
+        let r = resolve_contacts(
+            std::slice::from_ref(&drum),
+            0.3,
+            &mut x,
+            &mut v,
+            &[100.0],
+            &mut normals,
+            &settings,
+        );
+        assert_eq!(x[0], x0, "outside but within margin: not moved");
+        let expected = DVec3::new(0.0, 2.0, 0.0).cross(x0);
+        assert!((v[0] - expected).length() < 1e-12, "{} vs {expected}", v[0]);
+        assert_eq!(r.stuck, 1);
+        let (n, vs) = normals[0].unwrap();
+        assert!((n - DVec3::X).length() < 1e-9 && (vs - expected).length() < 1e-12);
+        // Outside the margin: nothing happens.
+        let mut x = vec![DVec3::new(0.6, 0.0, 0.0)];
+        let mut v = vec![DVec3::new(-0.2, 0.0, 0.0)];
+        resolve_contacts(
+            &[drum],
+            0.3,
+            &mut x,
+            &mut v,
+            &[100.0],
+            &mut normals,
+            &settings,
+        );
+        assert_eq!(v[0], DVec3::new(-0.2, 0.0, 0.0));
+        assert_eq!(normals[0], None);
+    }
+
+    #[test]
+    fn wedge_between_two_solids_and_determinism() {
+        let wall = Solid::new(
+            "wall",
+            SolidShape::Plane {
+                normal: DVec3::X,
+                offset: 0.0,
+            },
+        );
+        let box_solid = Solid::new(
+            "block",
+            SolidShape::Box {
+                half_extents: DVec3::splat(0.1),
+            },
+        )
+        .with_pose(BasePose::from_translation(DVec3::new(0.5, -0.1, 0.0)));
+        let solids = [floor(), wall, box_solid];
+        let n = 200;
+        let mk = || {
+            let x: Vec<DVec3> = (0..n)
+                .map(|k| {
+                    let s = k as f64 / n as f64;
+                    DVec3::new(
+                        -0.01 + 0.7 * s,
+                        0.02 - 0.05 * (7.0 * s).sin().abs(),
+                        0.01 * s,
+                    )
+                })
+                .collect();
+            let v: Vec<DVec3> = (0..n)
+                .map(|k| DVec3::new(-0.3, -1.0, 0.1 * (k as f64).cos()))
+                .collect();
+            (x, v)
+        };
+        let (mut x1, mut v1) = mk();
+        let (mut x2, mut v2) = mk();
+        let mu: Vec<f64> = (0..n).map(|k| 0.1 + 0.01 * k as f64).collect();
+        let mut c1 = vec![None; n];
+        let mut c2 = vec![None; n];
+        let s = ContactSettings::default();
+        resolve_contacts(&solids, 0.0, &mut x1, &mut v1, &mu, &mut c1, &s);
+        resolve_contacts(&solids, 0.0, &mut x2, &mut v2, &mu, &mut c2, &s);
+        assert_eq!(x1, x2);
+        assert_eq!(v1, v2);
+        assert_eq!(c1, c2);
+        for (k, p) in x1.iter().enumerate() {
+            for solid in &solids {
+                let (phi, nrm) = solid.signed_distance(*p, 0.0);
+                assert!(
+                    phi > -1e-12,
+                    "particle {k} still inside {}: {phi}",
+                    solid.name
+                );
+                if phi < 1e-6 {
+                    assert!(
+                        v1[k].dot(nrm) >= -1e-12,
+                        "particle {k} approaching {}",
+                        solid.name
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn settings_validation() {
+        assert!(ContactSettings::default().validate().is_ok());
+        let bad = ContactSettings {
+            mu_ref: 0.0,
+            ..Default::default()
+        };
+        assert!(bad.validate().unwrap_err().to_string().contains("mu_ref"));
+        let bad = ContactSettings {
+            margin: -1.0,
+            ..Default::default()
+        };
+        assert!(bad.validate().is_err());
+    }
+}

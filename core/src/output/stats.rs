@@ -1,0 +1,70 @@
+//! Per-frame statistics (one JSON object per line of `stats.jsonl`).
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::step::Simulation;
+
+/// The statistics of one output frame.
+#[derive(Clone, Debug, Serialize)]
+pub struct FrameStats {
+    /// Frame number (0 = initial state).
+    pub frame: usize,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps taken so far.
+    pub steps: u64,
+    /// Particle count.
+    pub particles: usize,
+    /// Tet count.
+    pub tets: usize,
+    /// Free triangle count.
+    pub triangles: usize,
+    /// Free segment count.
+    pub segments: usize,
+    /// Droplet (isolated particle) count.
+    pub points: usize,
+    /// Total mass (kg).
+    pub mass: f64,
+    /// Total control volume Σ W_n (m³).
+    pub volume: f64,
+    /// Kinetic energy (J).
+    pub kinetic_energy: f64,
+    /// Wall-clock seconds per stage since the previous frame.
+    pub stage_seconds: BTreeMap<String, f64>,
+    /// Linear-solver iterations per stage since the previous frame (summed).
+    pub solver_iterations: BTreeMap<String, usize>,
+}
+
+impl FrameStats {
+    /// Collects statistics and resets the simulation's per-frame stage and solver counters.
+    pub fn collect(sim: &mut Simulation, frame: usize, volume: f64) -> FrameStats {
+        let (particles, tets, triangles, segments, points) =
+            sim.complex.counts(&sim.topology().incidence);
+        let stage_seconds = std::mem::take(&mut sim.stage_times)
+            .entries
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect();
+        let mut solver_iterations = BTreeMap::new();
+        for (stage, it, _) in std::mem::take(&mut sim.solve_stats).solves {
+            *solver_iterations.entry(stage.to_string()).or_insert(0) += it;
+        }
+        FrameStats {
+            frame,
+            time: sim.time,
+            steps: sim.step_index,
+            particles,
+            tets,
+            triangles,
+            segments,
+            points,
+            mass: sim.complex.particles.total_mass(),
+            volume,
+            kinetic_energy: sim.complex.particles.kinetic_energy(),
+            stage_seconds,
+            solver_iterations,
+        }
+    }
+}

@@ -1,0 +1,682 @@
+//! The scene file's schema (serde) and its conversion into a [`Simulation`].
+
+use std::path::Path;
+
+use glam::DVec3;
+use serde::Deserialize;
+
+use super::build::{self, ShapeAttributes};
+use crate::complex::{Complex, Domain};
+use crate::contact::{BasePose, ContactSettings, Path as SolidPath, Solid, SolidShape};
+use crate::rheology::{self, Material, ViscosityLaw};
+use crate::solve::{PreconditionerKind, SolveSettings};
+use crate::step::{Settings, Simulation, SolverPath};
+
+/// A scene-file problem, with the file and the key or line it concerns.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        file: String,
+        source: std::io::Error,
+    },
+    /// TOML syntax or schema error (toml reports line, column and key).
+    #[error("{file}: {message}")]
+    Parse { file: String, message: String },
+    /// A value is out of range or inconsistent.
+    #[error("{file}: {key}: {message}")]
+    Invalid {
+        file: String,
+        key: String,
+        message: String,
+    },
+}
+
+/// `[simulation]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Simulated duration (s).
+    pub duration: f64,
+    /// Time between output frames (s).
+    #[serde(default = "d_frame")]
+    pub frame_interval: f64,
+    /// CFL number.
+    #[serde(default = "d_cfl")]
+    pub cfl: f64,
+    /// Largest time step (s).
+    #[serde(default = "d_max_dt")]
+    pub max_dt: f64,
+    /// Gravity (m/s²).
+    #[serde(default = "d_gravity")]
+    pub gravity: [f64; 3],
+    /// FLIP fraction of the PIC/FLIP blend.
+    #[serde(default = "d_flip")]
+    pub flip: f64,
+    /// "iterative" or "direct".
+    #[serde(default = "d_solver")]
+    pub solver: String,
+    /// "ic0", "jacobi" or "amg".
+    #[serde(default = "d_precond")]
+    pub preconditioner: String,
+    /// Relative residual tolerance of the linear solves.
+    #[serde(default = "d_tol")]
+    pub tolerance: f64,
+    /// Iteration cap of the linear solves.
+    #[serde(default = "d_maxit")]
+    pub max_iterations: usize,
+    /// Smallest thickness λ (m).
+    #[serde(default = "d_min_thickness")]
+    pub min_thickness: f64,
+    /// Periods of a periodic box (m); 0 = open along that axis.
+    #[serde(default)]
+    pub period: [f64; 3],
+    /// Reference viscosity of the friction scaling (Pa·s).
+    #[serde(default = "d_mu_ref")]
+    pub friction_reference_viscosity: f64,
+    /// Largest friction coefficient.
+    #[serde(default = "d_max_friction")]
+    pub max_friction: f64,
+    /// Fraction of each particle's volume error the projection removes per step.
+    #[serde(default = "d_volume_correction")]
+    pub volume_correction: f64,
+    /// Contact margin (m): a particle closer than this to a solid is in contact. Default:
+    /// 1e-3 × the smallest meshing length scale.
+    pub contact_margin: Option<f64>,
+}
+fn d_frame() -> f64 {
+    0.05
+}
+fn d_cfl() -> f64 {
+    2.0
+}
+fn d_max_dt() -> f64 {
+    0.01
+}
+fn d_gravity() -> [f64; 3] {
+    [0.0, 0.0, -9.81]
+}
+fn d_flip() -> f64 {
+    0.95
+}
+fn d_solver() -> String {
+    "iterative".into()
+}
+fn d_precond() -> String {
+    "ic0".into()
+}
+fn d_tol() -> f64 {
+    1e-6
+}
+fn d_maxit() -> usize {
+    2000
+}
+fn d_min_thickness() -> f64 {
+    1e-7
+}
+fn d_mu_ref() -> f64 {
+    1.0
+}
+fn d_volume_correction() -> f64 {
+    1.0
+}
+fn d_max_friction() -> f64 {
+    1e6
+}
+
+/// `[[materials]]`: a preset, or a viscosity law with its parameters.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// Name shapes refer to.
+    pub name: String,
+    /// A preset name (`furrow_core::rheology::preset_names`); other keys override it.
+    pub preset: Option<String>,
+    /// Viscosity law: "newtonian" (mu), "carreau-yasuda" (mu0, mu_inf, lambda, alpha, n) or
+    /// "bingham" (mu0, mu_inf, gamma_c, q, optional tau0). Overrides a preset's law.
+    pub model: Option<String>,
+    /// Newtonian viscosity (Pa·s).
+    pub mu: Option<f64>,
+    /// Low-shear viscosity μ0 (Pa·s).
+    pub mu0: Option<f64>,
+    /// High-shear viscosity μ∞ (Pa·s).
+    pub mu_inf: Option<f64>,
+    /// Carreau–Yasuda Λ (s).
+    pub lambda: Option<f64>,
+    /// Carreau–Yasuda α.
+    pub alpha: Option<f64>,
+    /// Carreau–Yasuda n.
+    pub n: Option<f64>,
+    /// Bingham critical shear rate γ̇c (1/s).
+    pub gamma_c: Option<f64>,
+    /// Bingham exponent q.
+    pub q: Option<f64>,
+    /// Bingham τ0 (defaults to the continuous value).
+    pub tau0: Option<f64>,
+    /// Density (kg/m³).
+    pub density: Option<f64>,
+    /// c of e^(−cT).
+    pub temperature_coefficient: Option<f64>,
+    /// Thermal conductivity κ.
+    pub conductivity: Option<f64>,
+    /// Base friction coefficient μ_f0.
+    pub friction: Option<f64>,
+}
+
+/// `[[shapes]]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShapeSpec {
+    /// "block", "ball", "dome", "sheet" or "filament".
+    pub kind: String,
+    /// Material name.
+    pub material: String,
+    /// block: corners.
+    pub min: Option<[f64; 3]>,
+    /// block: corners.
+    pub max: Option<[f64; 3]>,
+    /// ball: centre.
+    pub center: Option<[f64; 3]>,
+    /// ball: radius (m).
+    pub radius: Option<f64>,
+    /// Cells per axis: block `[nx, ny, nz]`; ball one number per diameter; sheet `[nu, nv]`;
+    /// filament one number.
+    pub cells: Option<toml::Value>,
+    /// sheet: corner; filament: polyline points.
+    pub origin: Option<[f64; 3]>,
+    /// sheet: edge vectors.
+    pub u: Option<[f64; 3]>,
+    /// sheet: edge vectors.
+    pub v: Option<[f64; 3]>,
+    /// filament: points of the polyline.
+    pub points: Option<Vec<[f64; 3]>>,
+    /// filament: closed loop.
+    #[serde(default)]
+    pub closed: bool,
+    /// sheet thickness or filament diameter λ (m).
+    pub thickness: Option<f64>,
+    /// Initial velocity (m/s).
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// Initial temperature.
+    #[serde(default)]
+    pub temperature: f64,
+    /// Meshing length scale (m); defaults to the lattice spacing.
+    pub length_scale: Option<f64>,
+}
+
+/// `[[solids]]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolidSpec {
+    /// Name.
+    pub name: String,
+    /// "plane", "sphere", "box", "cylinder" or "mesh".
+    pub shape: String,
+    /// plane normal (fluid side).
+    pub normal: Option<[f64; 3]>,
+    /// plane offset along the normal (m).
+    #[serde(default)]
+    pub offset: f64,
+    /// sphere/cylinder radius.
+    pub radius: Option<f64>,
+    /// box half extents.
+    pub half_extents: Option<[f64; 3]>,
+    /// cylinder half height.
+    pub half_height: Option<f64>,
+    /// mesh vertices.
+    pub vertices: Option<Vec<[f64; 3]>>,
+    /// mesh triangles.
+    pub triangles: Option<Vec<[u32; 3]>>,
+    /// Position of the solid's frame at t = 0.
+    #[serde(default)]
+    pub position: [f64; 3],
+    /// Constant velocity (m/s) of a linear path.
+    pub velocity: Option<[f64; 3]>,
+    /// Multiplies the material friction.
+    #[serde(default = "d_one")]
+    pub friction_scale: f64,
+}
+fn d_one() -> f64 {
+    1.0
+}
+
+/// A whole scene file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// `[simulation]`.
+    pub simulation: SimulationSpec,
+    /// `[[materials]]`.
+    #[serde(default)]
+    pub materials: Vec<MaterialSpec>,
+    /// `[[shapes]]`.
+    #[serde(default)]
+    pub shapes: Vec<ShapeSpec>,
+    /// `[[solids]]`.
+    #[serde(default)]
+    pub solids: Vec<SolidSpec>,
+    /// Where the scene came from (for messages).
+    #[serde(skip)]
+    pub file: String,
+    /// Warnings found while building (e.g. a thinning label on a thickening set).
+    #[serde(skip)]
+    pub warnings: Vec<String>,
+}
+
+/// The demo scene compiled into the binary (`assets/scenes/demo.toml`).
+pub const DEMO_SCENE: &str = include_str!("../../../assets/scenes/demo.toml");
+
+fn v3(a: [f64; 3]) -> DVec3 {
+    DVec3::from_array(a)
+}
+
+impl Scene {
+    /// Reads and parses a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        Scene::parse(&text, &file)
+    }
+
+    /// Parses scene text; `file` names it in messages.
+    pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
+        let mut s: Scene = toml::from_str(text).map_err(|e| SceneError::Parse {
+            file: file.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        s.file = file.to_string();
+        Ok(s)
+    }
+
+    fn invalid(&self, key: impl Into<String>, message: impl Into<String>) -> SceneError {
+        SceneError::Invalid {
+            file: self.file.clone(),
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+
+    fn positive(&self, key: &str, v: f64) -> Result<f64, SceneError> {
+        if v > 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, format!("must be a positive finite number, got {v}")))
+        }
+    }
+
+    /// Builds the materials, validating each law (μ ≤ 0 anywhere is an error).
+    pub fn materials(&mut self) -> Result<Vec<Material>, SceneError> {
+        let mut out = Vec::new();
+        let specs = self.materials.clone();
+        for (k, m) in specs.iter().enumerate() {
+            let key = format!("materials[{k}]");
+            let law = self.law(&key, m)?;
+            let mut mat = match (&m.preset, &law) {
+                (Some(p), _) => {
+                    let mut mat = rheology::preset(p).ok_or_else(|| {
+                        self.invalid(
+                            format!("{key}.preset"),
+                            format!(
+                                "unknown preset '{p}'; known: {}",
+                                rheology::preset_names().join(", ")
+                            ),
+                        )
+                    })?;
+                    if let Some(law) = &law {
+                        mat.law = law.clone();
+                    }
+                    mat
+                }
+                (None, Some(law)) => Material::new(&m.name, 1000.0, law.clone()),
+                (None, None) => {
+                    return Err(
+                        self.invalid(&key, "give either `preset` or `model` with its parameters")
+                    );
+                }
+            };
+            mat.name = m.name.clone();
+            if let Some(d) = m.density {
+                mat.density = self.positive(&format!("{key}.density"), d)?;
+            }
+            if let Some(c) = m.temperature_coefficient {
+                mat.temperature_coefficient = c;
+            }
+            if let Some(c) = m.conductivity {
+                mat.conductivity = c;
+            }
+            if let Some(f) = m.friction {
+                mat.friction = f;
+            }
+            let warnings = mat
+                .validate()
+                .map_err(|e| self.invalid(&key, e.to_string()))?;
+            self.warnings.extend(warnings);
+            if out.iter().any(|o: &Material| o.name == mat.name) {
+                return Err(self.invalid(
+                    format!("{key}.name"),
+                    format!("duplicate material '{}'", mat.name),
+                ));
+            }
+            out.push(mat);
+        }
+        Ok(out)
+    }
+
+    fn law(&self, key: &str, m: &MaterialSpec) -> Result<Option<ViscosityLaw>, SceneError> {
+        let Some(model) = &m.model else {
+            return Ok(None);
+        };
+        let get = |name: &str, v: Option<f64>| {
+            v.ok_or_else(|| {
+                self.invalid(
+                    format!("{key}.{name}"),
+                    format!("model '{model}' needs `{name}`"),
+                )
+            })
+        };
+        Ok(Some(match model.as_str() {
+            "newtonian" => ViscosityLaw::Newtonian {
+                mu: get("mu", m.mu)?,
+            },
+            "carreau-yasuda" => ViscosityLaw::CarreauYasuda {
+                mu0: get("mu0", m.mu0)?,
+                mu_inf: get("mu_inf", m.mu_inf)?,
+                lambda: get("lambda", m.lambda)?,
+                alpha: get("alpha", m.alpha)?,
+                n: get("n", m.n)?,
+            },
+            "bingham" => ViscosityLaw::Bingham {
+                mu0: get("mu0", m.mu0)?,
+                mu_inf: get("mu_inf", m.mu_inf)?,
+                gamma_c: get("gamma_c", m.gamma_c)?,
+                q: m.q.unwrap_or(1.0),
+                tau0: m.tau0,
+            },
+            o => {
+                return Err(self.invalid(
+                    format!("{key}.model"),
+                    format!("unknown model '{o}' (newtonian, carreau-yasuda, bingham)"),
+                ));
+            }
+        }))
+    }
+
+    /// Builds the whole simulation.
+    pub fn build(&mut self) -> Result<Simulation, SceneError> {
+        let materials = self.materials()?;
+        let s = self.simulation.clone();
+        self.positive("simulation.duration", s.duration)?;
+        self.positive("simulation.frame_interval", s.frame_interval)?;
+        self.positive("simulation.cfl", s.cfl)?;
+        self.positive("simulation.max_dt", s.max_dt)?;
+        self.positive("simulation.tolerance", s.tolerance)?;
+        if !(0.0..=1.0).contains(&s.flip) {
+            return Err(self.invalid(
+                "simulation.flip",
+                format!("must lie in [0, 1], got {}", s.flip),
+            ));
+        }
+        let solver_path = match s.solver.as_str() {
+            "iterative" => SolverPath::Iterative,
+            "direct" => SolverPath::Direct,
+            o => {
+                return Err(self.invalid(
+                    "simulation.solver",
+                    format!("'{o}' is not 'iterative' or 'direct'"),
+                ));
+            }
+        };
+        let preconditioner = match s.preconditioner.as_str() {
+            "ic0" => PreconditionerKind::IncompleteCholesky,
+            "jacobi" => PreconditionerKind::Jacobi,
+            "amg" => PreconditionerKind::Amg,
+            o => {
+                return Err(self.invalid(
+                    "simulation.preconditioner",
+                    format!("'{o}' is not 'ic0', 'jacobi' or 'amg'"),
+                ));
+            }
+        };
+        for (k, p) in s.period.iter().enumerate() {
+            if !(*p >= 0.0 && p.is_finite()) {
+                return Err(self.invalid(
+                    format!("simulation.period[{k}]"),
+                    format!("must be ≥ 0, got {p}"),
+                ));
+            }
+        }
+        let mut complex = Complex {
+            domain: Domain { period: s.period },
+            ..Default::default()
+        };
+        let shapes = self.shapes.clone();
+        if shapes.is_empty() {
+            return Err(self.invalid("shapes", "the scene has no shapes"));
+        }
+        for (k, sh) in shapes.iter().enumerate() {
+            self.add_shape(&mut complex, &materials, k, sh)?;
+        }
+        complex
+            .validate()
+            .map_err(|e| self.invalid("shapes", e.to_string()))?;
+        let solids = self.solids()?;
+        let settings = Settings {
+            gravity: v3(s.gravity),
+            cfl: s.cfl,
+            max_dt: s.max_dt,
+            flip: s.flip,
+            solver: SolveSettings {
+                relative_tolerance: s.tolerance,
+                max_iterations: s.max_iterations,
+                preconditioner,
+                ..SolveSettings::default()
+            },
+            solver_path,
+            min_thickness: s.min_thickness,
+            volume_correction: s.volume_correction,
+            contact: ContactSettings {
+                margin: s.contact_margin.unwrap_or_else(|| {
+                    1e-3 * complex
+                        .particles
+                        .length_scale
+                        .iter()
+                        .copied()
+                        .fold(f64::INFINITY, f64::min)
+                }),
+                mu_ref: s.friction_reference_viscosity,
+                max_friction: s.max_friction,
+            },
+        };
+        Ok(Simulation::new(complex, materials, solids, settings))
+    }
+
+    fn add_shape(
+        &self,
+        c: &mut Complex,
+        materials: &[Material],
+        k: usize,
+        sh: &ShapeSpec,
+    ) -> Result<(), SceneError> {
+        let key = format!("shapes[{k}]");
+        let mat = materials
+            .iter()
+            .position(|m| m.name == sh.material)
+            .ok_or_else(|| {
+                self.invalid(
+                    format!("{key}.material"),
+                    format!("no material named '{}'", sh.material),
+                )
+            })?;
+        let need = |name: &str, v: Option<[f64; 3]>| {
+            v.map(v3).ok_or_else(|| {
+                self.invalid(
+                    format!("{key}.{name}"),
+                    format!("a '{}' shape needs `{name}`", sh.kind),
+                )
+            })
+        };
+        let cells_n = |dims: usize| -> Result<Vec<usize>, SceneError> {
+            let bad = || {
+                self.invalid(
+                    format!("{key}.cells"),
+                    format!("expected {dims} positive integer(s)"),
+                )
+            };
+            let v = sh.cells.as_ref().ok_or_else(bad)?;
+            let list: Vec<i64> = match v {
+                toml::Value::Integer(i) => vec![*i; dims],
+                toml::Value::Array(a) => a.iter().map(|x| x.as_integer().unwrap_or(0)).collect(),
+                _ => return Err(bad()),
+            };
+            if list.len() != dims || list.iter().any(|&x| x <= 0 || x > 100_000) {
+                return Err(bad());
+            }
+            Ok(list.into_iter().map(|x| x as usize).collect())
+        };
+        let mut attr = ShapeAttributes {
+            material: mat as u16,
+            density: materials[mat].density,
+            velocity: v3(sh.velocity),
+            temperature: sh.temperature,
+            length_scale: 0.0,
+        };
+        match sh.kind.as_str() {
+            "block" => {
+                let (min, max) = (need("min", sh.min)?, need("max", sh.max)?);
+                if !(max.cmpgt(min).all()) {
+                    return Err(
+                        self.invalid(format!("{key}.max"), "max must exceed min on every axis")
+                    );
+                }
+                let n = cells_n(3)?;
+                let cells = [n[0], n[1], n[2]];
+                let h = (max - min) / DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
+                attr.length_scale = sh.length_scale.unwrap_or(h.min_element());
+                let period = c.domain.period;
+                let periodic = [0, 1, 2].map(|a| {
+                    period[a] > 0.0 && ((max[a] - min[a]) - period[a]).abs() < 1e-9 * period[a]
+                });
+                build::add_tet_block(c, min, max, cells, periodic, attr, &|_| true);
+            }
+            "ball" => {
+                let center = need("center", sh.center)?;
+                let r = self.positive(&format!("{key}.radius"), sh.radius.unwrap_or(-1.0))?;
+                let n = cells_n(1)?[0];
+                attr.length_scale = sh.length_scale.unwrap_or(2.0 * r / n as f64);
+                build::add_tet_ball(c, center, r, n, attr);
+            }
+            "dome" => {
+                let center = need("center", sh.center)?;
+                let r = self.positive(&format!("{key}.radius"), sh.radius.unwrap_or(-1.0))?;
+                let n = cells_n(1)?[0];
+                attr.length_scale = sh.length_scale.unwrap_or(2.0 * r / n as f64);
+                build::add_tet_dome(c, center, r, n, attr);
+            }
+            "sheet" => {
+                let (o, u, v) = (
+                    need("origin", sh.origin)?,
+                    need("u", sh.u)?,
+                    need("v", sh.v)?,
+                );
+                if u.cross(v).length() <= 0.0 {
+                    return Err(self.invalid(format!("{key}.v"), "u and v must not be parallel"));
+                }
+                let n = cells_n(2)?;
+                let t = self.positive(&format!("{key}.thickness"), sh.thickness.unwrap_or(-1.0))?;
+                attr.length_scale = sh
+                    .length_scale
+                    .unwrap_or((u.length() / n[0] as f64).min(v.length() / n[1] as f64));
+                build::add_sheet(c, o, u, v, [n[0], n[1]], [false, false], t, attr);
+            }
+            "filament" => {
+                let pts: Vec<DVec3> = sh
+                    .points
+                    .clone()
+                    .unwrap_or_default()
+                    .into_iter()
+                    .map(v3)
+                    .collect();
+                if pts.len() < 2 {
+                    return Err(self.invalid(
+                        format!("{key}.points"),
+                        "a filament needs at least 2 points",
+                    ));
+                }
+                let n = cells_n(1)?[0];
+                let t = self.positive(&format!("{key}.thickness"), sh.thickness.unwrap_or(-1.0))?;
+                let len: f64 = pts.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+                attr.length_scale = sh.length_scale.unwrap_or(len / n as f64);
+                build::add_filament(c, &pts, n, t, sh.closed, attr);
+            }
+            other => {
+                return Err(self.invalid(
+                    format!("{key}.kind"),
+                    format!("unknown shape kind '{other}' (block, ball, dome, sheet, filament)"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn solids(&self) -> Result<Vec<Solid>, SceneError> {
+        let mut out = Vec::new();
+        for (k, s) in self.solids.iter().enumerate() {
+            let key = format!("solids[{k}]");
+            let pos = |name: &str, v: Option<f64>| {
+                self.positive(&format!("{key}.{name}"), v.unwrap_or(-1.0))
+            };
+            let shape = match s.shape.as_str() {
+                "plane" => SolidShape::Plane {
+                    normal: v3(s.normal.unwrap_or([0.0, 0.0, 1.0])),
+                    offset: s.offset,
+                },
+                "sphere" => SolidShape::Sphere {
+                    radius: pos("radius", s.radius)?,
+                },
+                "box" => SolidShape::Box {
+                    half_extents: v3(s.half_extents.ok_or_else(|| {
+                        self.invalid(format!("{key}.half_extents"), "a box needs half_extents")
+                    })?),
+                },
+                "cylinder" => SolidShape::Cylinder {
+                    half_height: pos("half_height", s.half_height)?,
+                    radius: pos("radius", s.radius)?,
+                },
+                "mesh" => SolidShape::TriMesh {
+                    vertices: s
+                        .vertices
+                        .clone()
+                        .unwrap_or_default()
+                        .into_iter()
+                        .map(v3)
+                        .collect(),
+                    indices: s.triangles.clone().unwrap_or_default(),
+                    shell_half_thickness: crate::contact::DEFAULT_SHELL_HALF_THICKNESS,
+                },
+                o => {
+                    return Err(
+                        self.invalid(format!("{key}.shape"), format!("unknown solid shape '{o}'"))
+                    );
+                }
+            };
+            let path = match s.velocity {
+                Some(v) => SolidPath::Linear { velocity: v3(v) },
+                None => SolidPath::Static,
+            };
+            let solid = Solid::new(s.name.clone(), shape)
+                .with_pose(BasePose::from_translation(v3(s.position)))
+                .with_path(path)
+                .with_friction_scale(s.friction_scale);
+            solid
+                .validate()
+                .map_err(|e| self.invalid(&key, e.to_string()))?;
+            out.push(solid);
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,441 @@
+//! The time step (paper §4, in order): advect; thickness; viscosity from shear rate; heat;
+//! explicit forces (gravity, contact and friction); semi-implicit viscosity; pressure
+//! projection. Each stage is timed; a stage the scene does not need is not built.
+
+pub mod heat;
+pub mod kinematics;
+pub mod pressure;
+pub mod solver;
+pub mod state;
+pub mod viscosity;
+
+use std::time::Instant;
+
+use glam::DVec3;
+
+use crate::complex::volumes::ElementGeometry;
+use crate::complex::{Complex, ControlVolumes, DofMap, Incidence};
+use crate::contact::{self, ContactSettings, Solid};
+use crate::ops::gradient::GradientKind;
+use crate::ops::{ParticleGradient, Transfer};
+use crate::rheology::Material;
+use crate::solve::{SolveError, SolveReport, SolveSettings};
+
+pub use state::{ContactState, StageTimes};
+
+/// Which stages a scene needs (decided once from the scene; a stage not needed is not built).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StagePlan {
+    /// Viscosity update and semi-implicit viscosity solve (any material with μ > 0).
+    pub viscosity: bool,
+    /// Heat solve (any material with conductivity > 0).
+    pub heat: bool,
+    /// Contact with kinematic solids.
+    pub contact: bool,
+    /// Pressure projection (there are tets, sheets or filaments).
+    pub pressure: bool,
+}
+
+/// Direct (faer Cholesky) or iterative (PCG) linear solves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SolverPath {
+    /// Preconditioned CG, warm-started.
+    Iterative,
+    /// Sparse Cholesky (reference).
+    Direct,
+}
+
+/// Time-integration and solver settings.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// Gravity (m/s²).
+    pub gravity: DVec3,
+    /// CFL number: Δt = cfl · min h / max |v|.
+    pub cfl: f64,
+    /// Largest Δt (s).
+    pub max_dt: f64,
+    /// FLIP fraction of the PIC/FLIP blend.
+    pub flip: f64,
+    /// Solver settings shared by every solve.
+    pub solver: SolveSettings,
+    /// Iterative or direct.
+    pub solver_path: SolverPath,
+    /// Smallest thickness λ the thickness update may produce (m).
+    pub min_thickness: f64,
+    /// Contact parameters.
+    pub contact: ContactSettings,
+    /// Fraction of each tet particle's volume error (W_n − m/ρ) the projection removes per
+    /// step (0 = off, 1 = all).
+    pub volume_correction: f64,
+}
+
+/// A failure that stops the run, naming the step and the stage.
+#[derive(Debug, thiserror::Error)]
+pub enum StepError {
+    /// A linear solve failed.
+    #[error("step {step} (t = {time:.6} s), stage '{stage}': {source}")]
+    Solve {
+        step: u64,
+        time: f64,
+        stage: &'static str,
+        source: SolveError,
+    },
+    /// A degenerate or inverted element.
+    #[error("step {step} (t = {time:.6} s), stage '{stage}': {what}")]
+    Geometry {
+        step: u64,
+        time: f64,
+        stage: &'static str,
+        what: String,
+    },
+    /// A NaN or infinity appeared.
+    #[error(
+        "step {step} (t = {time:.6} s), stage '{stage}': non-finite {what} at particle {particle}"
+    )]
+    NonFinite {
+        step: u64,
+        time: f64,
+        stage: &'static str,
+        what: &'static str,
+        particle: usize,
+    },
+}
+
+/// Linear-solve statistics of one step, per stage.
+#[derive(Clone, Debug, Default)]
+pub struct SolveStats {
+    /// (stage name, iterations, relative residual) for every solve of the step.
+    pub solves: Vec<(&'static str, usize, f64)>,
+}
+
+impl SolveStats {
+    fn record(&mut self, stage: &'static str, r: &SolveReport) {
+        self.solves.push((stage, r.iterations, r.relative_residual));
+    }
+}
+
+/// Topology-derived structures, rebuilt only when the topology changes.
+#[derive(Clone, Debug, Default)]
+pub struct Topology {
+    /// Incidence lists.
+    pub incidence: Incidence,
+    /// DOF numbering.
+    pub dofs: DofMap,
+}
+
+/// Everything the stages of one step share, measured after advection.
+pub struct Frame {
+    /// Element measures and gradients.
+    pub geometry: ElementGeometry,
+    /// Control volumes W_n and W_D.
+    pub volumes: ControlVolumes,
+    /// The zero-flux gradient G_N (particle rows).
+    pub gn: ParticleGradient,
+    /// The diffusion operator of the implicit solves (codim particle rows + tet rows).
+    pub diffusion: ParticleGradient,
+    /// DOF ↔ particle transfers.
+    pub transfer: Transfer,
+}
+
+/// A running simulation.
+pub struct Simulation {
+    /// The particles and elements.
+    pub complex: Complex,
+    /// Material table (particles index it).
+    pub materials: Vec<Material>,
+    /// Kinematic solids.
+    pub solids: Vec<Solid>,
+    /// Settings.
+    pub settings: Settings,
+    /// The stages this scene builds.
+    pub plan: StagePlan,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps taken.
+    pub step_index: u64,
+    /// Cached per-particle viscosity μ (Pa·s) from the last step.
+    pub viscosity: Vec<f64>,
+    /// Cached per-particle shear rate γ̇ (1/s).
+    pub shear_rate: Vec<f64>,
+    /// Per-tet viscosity (Pa·s) from the tet's own P1 shear rate, used by the tet rows of
+    /// the implicit viscosity solve.
+    pub tet_viscosity: Vec<f64>,
+    /// Contact state of each particle after the last step.
+    pub contact: Vec<ContactState>,
+    /// Wall-clock seconds per stage, accumulated since the last `take_stage_times`.
+    pub stage_times: StageTimes,
+    /// Solver statistics since the last `take_solve_stats`.
+    pub solve_stats: SolveStats,
+    topology: Topology,
+    warm_pressure: Vec<f64>,
+    warm: viscosity::WarmStarts,
+    direct: solver::DirectCache,
+}
+
+impl Frame {
+    /// The metric of the diffusion operator for a per-particle coefficient (μ or κ):
+    /// `coef_i/(ρ_i W^codim_i)` on particle rows (W^codim = W − tet share) and
+    /// `coef_t/(ρ_t V_t)` on tet rows, with coef_t and ρ_t the vertex means.
+    /// `tet_coef`, when given, replaces the vertex mean on tet rows.
+    pub fn diffusion_metric(
+        &self,
+        c: &Complex,
+        coef: &[f64],
+        tet_coef: Option<&[f64]>,
+    ) -> Vec<f64> {
+        let p = &c.particles;
+        let cv = &self.volumes;
+        let mut m: Vec<f64> = (0..p.len())
+            .map(|i| {
+                let w = cv.w[i] - cv.tet_share[i];
+                if w > 0.0 {
+                    coef[i] / (p.density[i] * w)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        for (t, tet) in c.tets.iter().enumerate() {
+            let k: f64 = match tet_coef {
+                Some(tc) => tc[t],
+                None => tet.iter().map(|&v| coef[v as usize]).sum::<f64>() / 4.0,
+            };
+            let rho: f64 = tet.iter().map(|&v| p.density[v as usize]).sum::<f64>() / 4.0;
+            m.push(k / (rho * self.geometry.tet_vol[t]));
+        }
+        m
+    }
+}
+
+impl Simulation {
+    /// Creates a simulation; the plan is derived from the materials, solids and complex.
+    pub fn new(
+        complex: Complex,
+        materials: Vec<Material>,
+        solids: Vec<Solid>,
+        settings: Settings,
+    ) -> Self {
+        let used: Vec<bool> = {
+            let mut u = vec![false; materials.len()];
+            for &m in &complex.particles.material {
+                if let Some(x) = u.get_mut(m as usize) {
+                    *x = true;
+                }
+            }
+            u
+        };
+        let any =
+            |f: &dyn Fn(&Material) -> bool| materials.iter().zip(&used).any(|(m, &u)| u && f(m));
+        let has_elements =
+            !complex.tets.is_empty() || !complex.tris.is_empty() || !complex.segs.is_empty();
+        let plan = StagePlan {
+            viscosity: has_elements
+                && any(&|m| m.viscosity(0.0, 0.0) > 0.0 || m.viscosity(1e3, 0.0) > 0.0),
+            heat: has_elements && any(&|m| m.conductivity > 0.0),
+            contact: !solids.is_empty(),
+            pressure: has_elements,
+        };
+        let n = complex.particles.len();
+        let topology = Topology {
+            incidence: Incidence::new(&complex),
+            dofs: DofMap::default(),
+        };
+        let mut sim = Simulation {
+            complex,
+            materials,
+            solids,
+            settings,
+            plan,
+            time: 0.0,
+            step_index: 0,
+            viscosity: vec![0.0; n],
+            shear_rate: vec![0.0; n],
+            tet_viscosity: Vec::new(),
+            contact: vec![ContactState::Free; n],
+            stage_times: StageTimes::default(),
+            solve_stats: SolveStats::default(),
+            topology,
+            warm_pressure: Vec::new(),
+            warm: viscosity::WarmStarts::default(),
+            direct: solver::DirectCache::default(),
+        };
+        sim.topology.dofs = DofMap::new(&sim.complex, &sim.topology.incidence);
+        sim
+    }
+
+    /// The current topology structures.
+    pub fn topology(&self) -> &Topology {
+        &self.topology
+    }
+
+    /// Measures the complex at the current positions and updates thickness (stage
+    /// 'thickness'). Public so tests and output can inspect the same quantities.
+    pub fn measure(&mut self) -> Result<Frame, StepError> {
+        let geometry = ElementGeometry::new(&self.complex).map_err(|e| StepError::Geometry {
+            step: self.step_index,
+            time: self.time,
+            stage: "advect",
+            what: e.to_string(),
+        })?;
+        let inc = &self.topology.incidence;
+        let dofs = &self.topology.dofs;
+        let mut volumes = ControlVolumes::new(&self.complex, inc, &geometry, dofs);
+        volumes.update_thickness(
+            &mut self.complex,
+            inc,
+            &geometry,
+            dofs,
+            self.settings.min_thickness,
+        );
+        let gn = ParticleGradient::new(GradientKind::Neumann, &self.complex, inc, &geometry, dofs);
+        let diffusion =
+            ParticleGradient::new(GradientKind::Diffusion, &self.complex, inc, &geometry, dofs);
+        let transfer = Transfer::new(&self.complex, inc, &geometry, dofs, &volumes);
+        Ok(Frame {
+            geometry,
+            volumes,
+            gn,
+            diffusion,
+            transfer,
+        })
+    }
+
+    /// The time step the CFL condition allows now: `cfl · min h / max |v|`, capped by
+    /// `max_dt`.
+    pub fn cfl_dt(&self) -> f64 {
+        let p = &self.complex.particles;
+        let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
+        let hmin = p.length_scale.iter().copied().fold(f64::INFINITY, f64::min);
+        if vmax > 0.0 && hmin.is_finite() {
+            (self.settings.cfl * hmin / vmax).min(self.settings.max_dt)
+        } else {
+            self.settings.max_dt
+        }
+    }
+
+    /// Advances by one step of at most `dt_limit` seconds; returns the Δt taken.
+    pub fn step(&mut self, dt_limit: f64) -> Result<f64, StepError> {
+        let dt = self.cfl_dt().min(dt_limit);
+        let mut clock = Instant::now();
+        let mut lap = |times: &mut StageTimes, name: &'static str| {
+            let now = Instant::now();
+            times.add(name, (now - clock).as_secs_f64());
+            clock = now;
+        };
+
+        // 1. Advect (explicit), move solids.
+        let domain = self.complex.domain;
+        for (x, v) in self
+            .complex
+            .particles
+            .x
+            .iter_mut()
+            .zip(&self.complex.particles.v)
+        {
+            *x = domain.wrap(*x + dt * *v);
+        }
+        self.time += dt;
+        lap(&mut self.stage_times, "advect");
+
+        // 2. Thickness update on the fixed topology, then the shared operators.
+        let frame = self.measure()?;
+        lap(&mut self.stage_times, "thickness");
+
+        // 3. Viscosity from the shear rate of the current velocity.
+        if self.plan.viscosity {
+            viscosity::update_viscosity(self, &frame);
+            lap(&mut self.stage_times, "rheology");
+        }
+
+        // 4. Heat.
+        if self.plan.heat {
+            heat::solve_heat(self, &frame, dt)?;
+            lap(&mut self.stage_times, "heat");
+        }
+
+        // 5. Explicit forces: gravity, then contact and viscosity-scaled friction.
+        let g = self.settings.gravity;
+        for v in self.complex.particles.v.iter_mut() {
+            *v += dt * g;
+        }
+        if self.plan.contact {
+            self.resolve_contacts();
+        }
+        lap(&mut self.stage_times, "forces");
+
+        // 6. Semi-implicit viscosity.
+        if self.plan.viscosity {
+            viscosity::apply_viscosity(self, &frame, dt)?;
+            lap(&mut self.stage_times, "viscosity");
+        }
+
+        // 7. Pressure projection.
+        if self.plan.pressure {
+            pressure::project(self, &frame, dt)?;
+            lap(&mut self.stage_times, "pressure");
+        }
+
+        self.check_finite("pressure")?;
+        self.step_index += 1;
+        Ok(dt)
+    }
+
+    fn resolve_contacts(&mut self) {
+        let p = &mut self.complex.particles;
+        let mu_f: Vec<f64> = (0..p.len())
+            .map(|i| {
+                let m = &self.materials[p.material[i] as usize];
+                contact::friction_coefficient(m.friction, self.viscosity[i], &self.settings.contact)
+            })
+            .collect();
+        let mut normals = vec![None; p.len()];
+        contact::resolve_contacts(
+            &self.solids,
+            self.time,
+            &mut p.x,
+            &mut p.v,
+            &mu_f,
+            &mut normals,
+            &self.settings.contact,
+        );
+        for (i, n) in normals.into_iter().enumerate() {
+            self.contact[i] = match n {
+                None => ContactState::Free,
+                Some((normal, vs)) => {
+                    let rel = p.v[i] - vs;
+                    let vt = rel - rel.dot(normal) * normal;
+                    if vt.length() <= 1e-12 * (1.0 + vs.length()) {
+                        p.v[i] = vs;
+                        ContactState::Stuck { velocity: vs }
+                    } else {
+                        ContactState::Sliding {
+                            normal,
+                            velocity: vs,
+                        }
+                    }
+                }
+            };
+        }
+    }
+
+    fn check_finite(&self, stage: &'static str) -> Result<(), StepError> {
+        let p = &self.complex.particles;
+        for i in 0..p.len() {
+            if !p.v[i].is_finite() || !p.x[i].is_finite() {
+                return Err(StepError::NonFinite {
+                    step: self.step_index,
+                    time: self.time,
+                    stage,
+                    what: "velocity",
+                    particle: i,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Total control volume Σ W_n at the current positions (m³).
+    pub fn volume(&mut self) -> Result<f64, StepError> {
+        Ok(self.measure()?.volumes.total_volume())
+    }
+}

@@ -1,0 +1,185 @@
+//! Pressure projection (paper §4: `∇·(Δt/ρ ∇p) = ∇·u`, `u ← u − Δt/ρ ∇p`; BRIEF §4.5).
+//!
+//! With `q = Δt p/ρ` and the weak gradient G of Eq. 4:
+//! `(C + Gᵀ W⁻¹ G) q = Gᵀ v*`, `v ← v* − W⁻¹ G q`.
+//!
+//! **How codimensional DOFs enter (BRIEF §14 Q1, our decision).** Tet-vertex DOFs are
+//! incompressible (C = 0). A free triangle or segment is a slab or tube of 3-D incompressible
+//! fluid whose thickness λ is free to change, so its in-plane (axial) divergence is *not*
+//! forbidden: thinning takes it up. What the stress-free faces do imply is an extra membrane
+//! stress, a "viscous pressure" `−c μ ∇·u` with c = 2 on sheets (N = 2μh(D + tr D I)) and
+//! c = 1 on filaments (Trouton: 3μ ε̇ = 2μ ε̇ from Eq. 5 + μ ε̇). Treated implicitly, that
+//! stress is `(W + G M Gᵀ) v = W v*` with `M = Δt c μ/(ρ W_D)` per codim DOF, whose Schur
+//! complement is this projection with `C = ρ W_D/(Δt c μ)` on codim DOFs. So one SPD solve
+//! carries both: incompressibility in volumes and extensional viscosity in sheets and
+//! filaments. As μ → ∞ a sheet becomes area-preserving (the literal reading); an inviscid
+//! sheet feels no pressure.
+//!
+//! Contact (BRIEF §4.5): a sliding particle keeps the solid's normal velocity
+//! (`W⁻¹ → W⁻¹(I − n nᵀ)`), a stuck one is not moved by pressure (`W⁻¹ → 0`).
+
+use glam::{DMat3, DVec3};
+
+use super::solver::Solver;
+use super::{ContactState, Frame, Simulation, StepError};
+use crate::complex::DofKind;
+use crate::ops::gradient::GradientKind;
+use crate::ops::{ParticleGradient, ParticleMetric, assemble_normal_matrix};
+
+/// The membrane coefficient c of the viscous pressure on a codim DOF: 2 on sheets, 1 on
+/// filaments (see the module documentation).
+pub const SHEET_MEMBRANE_FACTOR: f64 = 2.0;
+/// See [`SHEET_MEMBRANE_FACTOR`].
+pub const FILAMENT_MEMBRANE_FACTOR: f64 = 1.0;
+
+/// Stage 7: the projection. `target_divergence` (m³/s per DOF) is added to the right-hand
+/// side (fiber furrows, paper §7); `None` for zero.
+pub fn project(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(), StepError> {
+    project_with_target(sim, frame, dt, None)
+}
+
+/// The projection with an optional target divergence `r`: afterwards `D v = r` on tet DOFs.
+pub fn project_with_target(
+    sim: &mut Simulation,
+    frame: &Frame,
+    dt: f64,
+    target_divergence: Option<&[f64]>,
+) -> Result<(), StepError> {
+    let dofs = &sim.topology.dofs;
+    let n = dofs.len;
+    if n == 0 {
+        return Ok(());
+    }
+    let g = ParticleGradient::new(
+        GradientKind::Pressure,
+        &sim.complex,
+        &sim.topology.incidence,
+        &frame.geometry,
+        dofs,
+    );
+    let w = &frame.volumes.w;
+    let np = sim.complex.particles.len();
+    let dofs_particles = dofs.dof_particle.clone();
+
+    // Contact filter on v* and in the metric.
+    let mut metric = vec![DMat3::ZERO; np];
+    for i in 0..np {
+        if w[i] <= 0.0 {
+            continue;
+        }
+        let inv = 1.0 / w[i];
+        metric[i] = match sim.contact[i] {
+            ContactState::Free => DMat3::from_diagonal(DVec3::splat(inv)),
+            ContactState::Sliding { normal, velocity } => {
+                let v = &mut sim.complex.particles.v[i];
+                let vn = (*v - velocity).dot(normal);
+                *v -= vn * normal;
+                (DMat3::IDENTITY - outer(normal, normal)) * inv
+            }
+            ContactState::Stuck { .. } => DMat3::ZERO,
+        };
+    }
+
+    // Compressibility diagonal C on codim DOFs; DOFs with no viscosity (or no coupling) are
+    // pinned to q = 0.
+    let mu_dof = frame.transfer.to_dofs(&sim.viscosity);
+    let rho_dof = frame.transfer.to_dofs(&sim.complex.particles.density);
+    let mut diag = vec![0.0; n];
+    let mut fixed = vec![false; n];
+    for d in 0..n {
+        let c = match dofs.kind(d) {
+            DofKind::TetVertex(_) => continue,
+            DofKind::Triangle(_) => SHEET_MEMBRANE_FACTOR,
+            DofKind::Segment(_) => FILAMENT_MEMBRANE_FACTOR,
+        };
+        if mu_dof[d] > 0.0 && frame.volumes.dof[d] > 0.0 {
+            diag[d] = rho_dof[d] * frame.volumes.dof[d] / (dt * c * mu_dof[d]);
+        } else {
+            fixed[d] = true;
+        }
+    }
+    let nm = assemble_normal_matrix(
+        &g,
+        ParticleMetric::Tensor(&metric),
+        1.0,
+        &diag,
+        Some(&fixed),
+    );
+    // A DOF all of whose particles are stuck has an empty row: pin it as well.
+    let a_diag = nm.matrix.diagonal();
+    let pinned: Vec<usize> = (0..n)
+        .filter(|&d| !fixed[d] && !(a_diag[d] > 0.0))
+        .collect();
+    let nm = if pinned.is_empty() {
+        nm
+    } else {
+        for d in pinned {
+            fixed[d] = true;
+        }
+        assemble_normal_matrix(
+            &g,
+            ParticleMetric::Tensor(&metric),
+            1.0,
+            &diag,
+            Some(&fixed),
+        )
+    };
+
+    let mut rhs = g.apply_transpose(&sim.complex.particles.v);
+    // Volume correction: each tet-vertex DOF's control volume W_n is driven back to its rest
+    // volume m/ρ over one step (a target divergence (m/ρ − W_n)/Δt), so per-particle volume
+    // does not drift; the free surface makes this well posed.
+    let beta = sim.settings.volume_correction;
+    if beta > 0.0 {
+        let p = &sim.complex.particles;
+        for (d, &i) in dofs_particles.iter().enumerate() {
+            let i = i as usize;
+            if frame.volumes.tri_share[i] == 0.0 && frame.volumes.seg_share[i] == 0.0 {
+                let rest = p.mass[i] / p.density[i];
+                rhs[d] += beta * (rest - frame.volumes.w[i]) / dt;
+            }
+        }
+    }
+    if let Some(r) = target_divergence {
+        for (b, r) in rhs.iter_mut().zip(r) {
+            *b += r;
+        }
+    }
+    nm.eliminate_rhs(&mut rhs, &vec![0.0; n]);
+    let mut q = if sim.warm_pressure.len() == n {
+        sim.warm_pressure.clone()
+    } else {
+        vec![0.0; n]
+    };
+    // Rounding level of Gᵀv*: |Gᵀ||v*| summed per DOF.
+    let mut rhs_abs = vec![0.0; n];
+    for (i, vi) in sim.complex.particles.v.iter().enumerate() {
+        let (ds, cs) = g.row(i);
+        for (&d, &c) in ds.iter().zip(cs) {
+            rhs_abs[d as usize] += c.length() * vi.length();
+        }
+    }
+    if beta > 0.0 {
+        let p = &sim.complex.particles;
+        for (d, &i) in dofs_particles.iter().enumerate() {
+            let i = i as usize;
+            rhs_abs[d] += beta * (p.mass[i] / p.density[i] + frame.volumes.w[i]) / dt;
+        }
+    }
+    let floor = 1e-13 * rhs_abs.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut solver = Solver::new(sim, &nm.matrix, "pressure", floor)?;
+    let report = solver.solve(&rhs, &mut q)?;
+    solver.finish(sim);
+    sim.solve_stats.record("pressure", &report);
+
+    let gq = g.apply(&q);
+    for (i, v) in sim.complex.particles.v.iter_mut().enumerate() {
+        *v -= metric[i] * gq[i];
+    }
+    sim.warm_pressure = q;
+    Ok(())
+}
+
+fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}

@@ -1,0 +1,89 @@
+//! The linear-solve front end shared by every stage: PCG (warm-started, preconditioned) or the
+//! direct faer Cholesky path, with failures turned into errors that name the step and stage.
+
+use super::{Simulation, SolverPath, StepError};
+use crate::solve::{DirectSolver, PcgSolver, SolveReport, SymmetricCsr};
+
+/// One cached direct factorization per stage (their sparsity patterns differ), so the
+/// symbolic factorization is reused while the topology holds.
+#[derive(Default)]
+pub struct DirectCache {
+    solvers: Vec<(&'static str, DirectSolver)>,
+}
+
+enum Kind<'a> {
+    Iterative(PcgSolver<'a>),
+    Direct(DirectSolver),
+}
+
+/// A solver bound to one matrix for one stage; solves any number of right-hand sides.
+pub struct Solver<'a> {
+    kind: Kind<'a>,
+    stage: &'static str,
+    step: u64,
+    time: f64,
+}
+
+impl<'a> Solver<'a> {
+    /// Prepares the preconditioner (iterative) or the factorization (direct) for `a`.
+    /// `absolute_tolerance` is a residual floor (m³/s for pressure) below which the solve has
+    /// converged whatever ‖b‖ is: the right-hand side's own rounding level, so a system whose
+    /// right-hand side is pure rounding noise is not chased into it.
+    pub fn new(
+        sim: &mut Simulation,
+        a: &'a SymmetricCsr,
+        stage: &'static str,
+        absolute_tolerance: f64,
+    ) -> Result<Self, StepError> {
+        let (step, time) = (sim.step_index, sim.time);
+        let err = |source| StepError::Solve {
+            step,
+            time,
+            stage,
+            source,
+        };
+        let kind = match sim.settings.solver_path {
+            SolverPath::Iterative => {
+                let mut settings = sim.settings.solver;
+                settings.absolute_tolerance = settings.absolute_tolerance.max(absolute_tolerance);
+                Kind::Iterative(PcgSolver::new(a, settings).map_err(err)?)
+            }
+            SolverPath::Direct => {
+                let pos = sim.direct.solvers.iter().position(|s| s.0 == stage);
+                let mut d = match pos {
+                    Some(k) => sim.direct.solvers.swap_remove(k).1,
+                    None => DirectSolver::new(),
+                };
+                d.factor(a).map_err(err)?;
+                Kind::Direct(d)
+            }
+        };
+        Ok(Solver {
+            kind,
+            stage,
+            step,
+            time,
+        })
+    }
+
+    /// Solves `A x = b`, warm-started from the `x` passed in (iterative path).
+    pub fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveReport, StepError> {
+        let r = match &self.kind {
+            Kind::Iterative(s) => s.solve(b, x),
+            Kind::Direct(d) => d.solve(b, x),
+        };
+        r.map_err(|source| StepError::Solve {
+            step: self.step,
+            time: self.time,
+            stage: self.stage,
+            source,
+        })
+    }
+
+    /// Returns a direct factorization to the cache for reuse next step.
+    pub fn finish(self, sim: &mut Simulation) {
+        if let Kind::Direct(d) = self.kind {
+            sim.direct.solvers.push((self.stage, d));
+        }
+    }
+}

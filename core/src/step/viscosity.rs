@@ -1,0 +1,180 @@
+//! Viscosity: the rheology update (paper §3, Eqs. 2–3) and the semi-implicit viscous step of
+//! paper §5 (Rasmussen et al. 2004 split): explicit `∇·(μ∇uᵀ)`, then Eq. 6,
+//! `(W + Δt/ρ Gᵀ Ŵ⁻¹ G) u** = W u*` with `Ŵ⁻¹ = diag(μ_n/W_n)`, one solve per component
+//! on one matrix, on the zero-flux gradient G_N and DOF volumes W_D (BRIEF §5.3).
+
+use glam::DVec3;
+
+use super::kinematics::{shear_rates, velocity_gradients};
+use super::solver::Solver;
+use super::{ContactState, Frame, Simulation, StepError};
+use crate::complex::DofKind;
+use crate::ops::{ParticleMetric, assemble_normal_matrix};
+
+/// Per-component warm starts of the implicit viscosity solve.
+#[derive(Clone, Debug, Default)]
+pub struct WarmStarts {
+    /// Last solution of each component, on DOFs.
+    pub velocity: [Vec<f64>; 3],
+}
+
+/// Particle velocities interpolated to DOFs, one vector per component.
+pub fn dof_velocities(sim: &Simulation, frame: &Frame) -> [Vec<f64>; 3] {
+    let v = &sim.complex.particles.v;
+    [0, 1, 2].map(|k| {
+        let comp: Vec<f64> = v.iter().map(|x| x[k]).collect();
+        frame.transfer.to_dofs(&comp)
+    })
+}
+
+/// Stage 3: μ_n from the shear rate of the current velocity, times e^(−cT), per particle.
+pub fn update_viscosity(sim: &mut Simulation, frame: &Frame) {
+    let u = dof_velocities(sim, frame);
+    let grads = velocity_gradients(&frame.gn, &u, &frame.volumes.w);
+    let inc = &sim.topology.incidence;
+    let rates = shear_rates(&sim.complex, inc, &frame.geometry, &grads);
+    let p = &sim.complex.particles;
+    for i in 0..p.len() {
+        let m = &sim.materials[p.material[i] as usize];
+        sim.viscosity[i] = m.viscosity(rates[i], p.temperature[i]);
+    }
+    sim.shear_rate = rates;
+    // Per-tet viscosity from the tet's own (constant) P1 velocity gradient: the element
+    // stress then obeys the constitutive law exactly, which keeps a yield surface or a
+    // thinning layer sharp inside one element instead of averaging vertex viscosities.
+    let c = &sim.complex;
+    let dofs = &sim.topology.dofs;
+    sim.tet_viscosity = c
+        .tets
+        .iter()
+        .enumerate()
+        .map(|(t, tet)| {
+            let mut j = glam::DMat3::ZERO;
+            for (m, &v) in tet.iter().enumerate() {
+                let d = dofs.particle_dof[v as usize] as usize;
+                let uv = DVec3::new(u[0][d], u[1][d], u[2][d]);
+                // J += u_m ⊗ ∇φ_m (J.col(l) = ∂u/∂x_l).
+                let g = frame.geometry.tet_grad[t][m];
+                j += glam::DMat3::from_cols(uv * g.x, uv * g.y, uv * g.z);
+            }
+            let rate = crate::rheology::shear_rate(j);
+            tet.iter()
+                .map(|&v| {
+                    let v = v as usize;
+                    sim.materials[p.material[v] as usize].viscosity(rate, p.temperature[v])
+                })
+                .sum::<f64>()
+                / 4.0
+        })
+        .collect();
+}
+
+/// Which DOFs are Dirichlet (a stuck particle, or a codim element whose vertices are all
+/// stuck) and their velocity.
+pub fn fixed_dofs(sim: &Simulation) -> (Vec<bool>, Vec<DVec3>) {
+    let dofs = &sim.topology.dofs;
+    let mut fixed = vec![false; dofs.len];
+    let mut val = vec![DVec3::ZERO; dofs.len];
+    let stuck = |i: u32| match sim.contact[i as usize] {
+        ContactState::Stuck { velocity } => Some(velocity),
+        _ => None,
+    };
+    for d in 0..dofs.len {
+        let verts: Vec<u32> = match dofs.kind(d) {
+            DofKind::TetVertex(i) => vec![i],
+            DofKind::Triangle(f) => sim.complex.tris[f as usize].to_vec(),
+            DofKind::Segment(s) => sim.complex.segs[s as usize].to_vec(),
+        };
+        let vs: Vec<DVec3> = verts.iter().filter_map(|&i| stuck(i)).collect();
+        if !verts.is_empty() && vs.len() == verts.len() {
+            fixed[d] = true;
+            val[d] = vs.iter().copied().sum::<DVec3>() / vs.len() as f64;
+        }
+    }
+    (fixed, val)
+}
+
+/// Stage 6: explicit `∇·(μ∇uᵀ)` then the implicit solve of Eq. 6.
+pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(), StepError> {
+    let n_dofs = sim.topology.dofs.len;
+    if n_dofs == 0 {
+        return Ok(());
+    }
+    let u_old = dof_velocities(sim, frame);
+    let w = &frame.volumes.w;
+    let wd = &frame.volumes.dof;
+    let p = &sim.complex.particles;
+    let rho_dof = frame.transfer.to_dofs(&p.density);
+
+    // Explicit part: σ_i = μ_i J_iᵀ, f_{k,m} = −Σ_i g^N_{i,m} · σ_i[k,:] (BRIEF §5.2).
+    let inc = &sim.topology.incidence;
+    let grads = velocity_gradients(&frame.gn, &u_old, w);
+    let mut u_star = u_old.clone();
+    for i in 0..p.len() {
+        let mu = sim.viscosity[i];
+        // Only codimensional particles: in a tet, ∇·(μ∇uᵀ) = μ∇(∇·u) + ∇uᵀ∇μ, whose first
+        // part the projection removes and whose second we neglect; explicit, it is unstable
+        // for Δt ≫ ρh²/μ (a slumping glob tangled in a few dozen steps at the demo's Δt).
+        // On sheets and filaments it carries half of the membrane stress (Trouton) and is
+        // kept.
+        if mu == 0.0 || inc.codimension(i) == 0 {
+            continue;
+        }
+        let (ds, cs) = frame.gn.row(i);
+        for k in 0..3 {
+            let sigma_row = mu * DVec3::new(grads[i][0][k], grads[i][1][k], grads[i][2][k]);
+            for (&d, &c) in ds.iter().zip(cs) {
+                let d = d as usize;
+                if wd[d] > 0.0 {
+                    u_star[k][d] -= dt * c.dot(sigma_row) / (rho_dof[d] * wd[d]);
+                }
+            }
+        }
+    }
+
+    // Implicit part: (W_D + Δt Gᵀ diag(μ/(ρW)) G) u** = W_D u*.
+    let metric = frame.diffusion_metric(&sim.complex, &sim.viscosity, Some(&sim.tet_viscosity));
+    let (fixed, fixed_val) = fixed_dofs(sim);
+    let nm = assemble_normal_matrix(
+        &frame.diffusion,
+        ParticleMetric::Scalar(&metric),
+        dt,
+        wd,
+        Some(&fixed),
+    );
+    let mut solver = Solver::new(sim, &nm.matrix, "viscosity", 0.0)?;
+    let mut u_new = u_star.clone();
+    for k in 0..3 {
+        let mut rhs: Vec<f64> = (0..n_dofs).map(|d| wd[d] * u_star[k][d]).collect();
+        let xf: Vec<f64> = fixed_val.iter().map(|v| v[k]).collect();
+        nm.eliminate_rhs(&mut rhs, &xf);
+        let mut x = if sim.warm.velocity[k].len() == n_dofs {
+            sim.warm.velocity[k].clone()
+        } else {
+            u_star[k].clone()
+        };
+        let report = solver.solve(&rhs, &mut x)?;
+        sim.solve_stats.record("viscosity", &report);
+        u_new[k] = x;
+    }
+    solver.finish(sim);
+
+    let flip = sim.settings.flip;
+    let pm = &mut sim.complex.particles;
+    for k in 0..3 {
+        let mut comp: Vec<f64> = pm.v.iter().map(|x| x[k]).collect();
+        frame
+            .transfer
+            .to_particles(&mut comp, &u_old[k], &u_new[k], flip);
+        for (v, c) in pm.v.iter_mut().zip(comp) {
+            v[k] = c;
+        }
+    }
+    for (i, c) in sim.contact.iter().enumerate() {
+        if let ContactState::Stuck { velocity } = c {
+            pm.v[i] = *velocity;
+        }
+    }
+    sim.warm.velocity = u_new;
+    Ok(())
+}
