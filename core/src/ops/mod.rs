@@ -10,3 +10,6 @@ pub mod transfer;
 pub use assemble::{ParticleMetric, assemble_normal_matrix};
 pub use gradient::ParticleGradient;
 pub use transfer::Transfer;
+
+#[cfg(test)]
+mod tests;

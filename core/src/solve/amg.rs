@@ -1,22 +1,28 @@
 //! Smoothed-aggregation algebraic multigrid preconditioner (symmetric V-cycle).
 
 use super::amg_build::{
-    Csr, aggregate, galerkin, smooth_prolongator, spectral_radius_dinv_a, tentative,
+    Csr, aggregate, galerkin, smooth_prolongator, spectral_radius_dinv_a, tentative, truncate,
 };
 use super::direct::DirectSolver;
+use super::ordering::reverse_cuthill_mckee;
 use super::precond::check_positive_diagonal;
 use super::vector::REDUCTION_CHUNK;
 use super::{SolveError, SymmetricCsr};
 use rayon::prelude::*;
 
 /// Levels with at most this many unknowns are solved directly.
-const COARSE_MAX: usize = 1500;
+const COARSE_MAX: usize = 500;
 /// Maximum number of levels (including the coarsest).
 const MAX_LEVELS: usize = 12;
 /// Strength threshold on the finest level (halved on each coarser level).
 const THETA0: f64 = 0.08;
+/// Relative drop tolerance for the smoothed prolongator (row sums preserved).
+const P_TRUNCATION: f64 = 0.2;
 /// Stop coarsening if a level shrinks by less than this factor.
 const MIN_REDUCTION: f64 = 0.8;
+/// Largest coarsest level that is factored directly; if coarsening stalls
+/// above this size, the coarsest level gets a symmetric smoothing step instead.
+const DIRECT_MAX: usize = 5000;
 /// Fixed smoother block length (independent of the thread count).
 const SMOOTH_BLOCK: usize = REDUCTION_CHUNK;
 
@@ -29,15 +35,33 @@ struct Transition {
     r: Csr,
 }
 
+/// Treatment of the coarsest level.
+enum Coarsest {
+    /// Sparse Cholesky (exact solve).
+    Direct(Box<DirectSolver>),
+    /// One forward + one backward ℓ1 hybrid Gauss–Seidel sweep from zero
+    /// (symmetric SPD approximate solve), with this inverse ℓ1 diagonal.
+    Smooth(Vec<f64>),
+}
+
 /// Smoothed-aggregation AMG hierarchy.
 ///
-/// Setup per level: strength graph `|a_ij| ≥ θ sqrt(a_ii a_jj)` (θ = 0.08,
-/// halved per level), Vaněk three-phase aggregation, tentative prolongator of
-/// the constant vector, prolongator smoothing `P = (I − ω D⁻¹A) P_tent` with
-/// `ω = 4 / (3 ρ(D⁻¹A))` (ρ by 20 power iterations from a fixed start vector),
-/// Galerkin `A_c = Pᵀ A P` symmetrized exactly. Coarsening stops at
-/// ≤ 1500 unknowns, 12 levels, or when a level shrinks by less than 20 %; the
-/// coarsest level is factored by [`DirectSolver`].
+/// Setup: the fine matrix is first renumbered by reverse Cuthill–McKee (so the
+/// fixed smoother blocks are contiguous in the mesh even for scrambled input
+/// numberings). Per level: strength graph `|a_ij| ≥ θ sqrt(a_ii a_jj)`
+/// (θ = 0.08, halved per level), Vaněk three-phase aggregation, tentative
+/// prolongator of the constant vector, prolongator smoothing
+/// `P = (I − ω D⁻¹A) P_tent` with `ω = 4 / (3 ρ(D⁻¹A))` (ρ by 15 power
+/// iterations from a fixed start vector), truncation of `P` (entries below
+/// 0.2 × the row maximum dropped, row sums preserved; lowers operator
+/// complexity at equal iteration counts), Galerkin `A_c = Pᵀ A P` symmetrized
+/// exactly. Coarsening stops at ≤ 500 unknowns, 12 levels, or when a level
+/// shrinks by less than 20 %. The coarsest level is factored by
+/// [`DirectSolver`] (with a `1e-8` relative diagonal shift if it is singular,
+/// e.g. pure Neumann problems); if coarsening stalled above 5000 unknowns
+/// (only weak couplings, e.g. mass-dominated matrices) it gets one symmetric
+/// smoothing step instead, so AMG degrades to a symmetric Gauss–Seidel
+/// preconditioner rather than to a huge factorization.
 ///
 /// Application is one V(1,1)-cycle with ℓ1 hybrid Gauss–Seidel smoothing:
 /// Gauss–Seidel inside fixed blocks of 4096 rows, Jacobi coupling between
@@ -47,10 +71,12 @@ struct Transition {
 /// preconditioner). Blocks run in parallel; since the blocks are fixed, the
 /// result does not depend on the thread count.
 pub(super) struct Amg {
-    /// Coarse-level matrices (level `l ≥ 1` is `coarse[l − 1]`).
-    coarse: Vec<SymmetricCsr>,
+    /// RCM permutation of the fine level (`perm[new] = old`).
+    perm: Vec<usize>,
+    /// Level matrices; `levels[0]` is the RCM-permuted fine matrix.
+    levels: Vec<SymmetricCsr>,
     transitions: Vec<Transition>,
-    coarsest: DirectSolver,
+    coarsest: Coarsest,
     /// Unknowns and stored entries per level (for the summary).
     sizes: Vec<(usize, usize)>,
     /// Shift used on the coarsest level if it was singular (0 otherwise).
@@ -61,12 +87,13 @@ impl Amg {
     /// Builds the hierarchy for `a` (see the type docs).
     pub(super) fn new(a: &SymmetricCsr) -> Result<Self, SolveError> {
         check_positive_diagonal(&a.diagonal())?;
-        let mut coarse: Vec<SymmetricCsr> = Vec::new();
+        let (perm, inv) = reverse_cuthill_mckee(a);
+        let mut levels = vec![a.permuted(&perm, &inv)];
         let mut transitions = Vec::new();
         let mut sizes = vec![(a.n(), a.nnz())];
         let mut theta = THETA0;
         loop {
-            let cur = coarse.last().unwrap_or(a);
+            let cur = levels.last().expect("at least the fine level");
             let n = cur.n();
             if n <= COARSE_MAX || sizes.len() >= MAX_LEVELS {
                 break;
@@ -78,7 +105,7 @@ impl Amg {
             let pt = tentative(&agg, n_agg);
             let rho = spectral_radius_dinv_a(cur);
             let omega = if rho > 0.0 { 4.0 / (3.0 * rho) } else { 0.0 };
-            let p = smooth_prolongator(cur, &pt, omega);
+            let p = truncate(&smooth_prolongator(cur, &pt, omega), P_TRUNCATION);
             let r = p.transpose();
             let ac = galerkin(cur, &p, &r);
             check_positive_diagonal(&ac.diagonal())?;
@@ -88,24 +115,31 @@ impl Amg {
                 r,
             });
             sizes.push((ac.n(), ac.nnz()));
-            coarse.push(ac);
+            levels.push(ac);
             theta *= 0.5;
         }
-        let last = coarse.last().unwrap_or(a);
-        let mut coarsest = DirectSolver::new();
+        let last = levels.last().expect("at least the fine level");
         let mut coarsest_shift = 0.0;
-        if let Err(err) = coarsest.factor(last) {
-            // Singular coarsest operator (e.g. pure Neumann problem): factor
-            // A_c + 1e-8 diag(A_c) instead, which keeps the cycle SPD.
-            let SolveError::NotPositiveDefinite { .. } = err else {
-                return Err(err);
-            };
-            coarsest_shift = 1e-8;
-            let shifted = shifted_diagonal(last, coarsest_shift);
-            coarsest.factor(&shifted)?;
-        }
+        let coarsest = if last.n() > DIRECT_MAX {
+            // Coarsening stalled on a large level (e.g. a diagonally dominant
+            // matrix with only weak couplings): smooth instead of factoring.
+            Coarsest::Smooth(l1_inverse_diagonal(last))
+        } else {
+            let mut direct = DirectSolver::new();
+            if let Err(err) = direct.factor(last) {
+                // Singular coarsest operator (e.g. pure Neumann problem):
+                // factor A_c + 1e-8 diag(A_c) instead; the cycle stays SPD.
+                let SolveError::NotPositiveDefinite { .. } = err else {
+                    return Err(err);
+                };
+                coarsest_shift = 1e-8;
+                direct.factor(&shifted_diagonal(last, coarsest_shift))?;
+            }
+            Coarsest::Direct(Box::new(direct))
+        };
         Ok(Self {
-            coarse,
+            perm,
+            levels,
             transitions,
             coarsest,
             sizes,
@@ -115,24 +149,50 @@ impl Amg {
 
     /// Scratch length needed by [`Self::apply`].
     pub(super) fn work_len(&self) -> usize {
-        self.sizes.windows(2).map(|w| w[0].0 + 2 * w[1].0).sum()
+        let last = self.sizes[self.sizes.len() - 1].0;
+        2 * self.sizes[0].0
+            + self
+                .sizes
+                .windows(2)
+                .map(|w| w[0].0 + 2 * w[1].0)
+                .sum::<usize>()
+            + last
     }
 
-    /// `z = B r` with `B` one symmetric V-cycle started from zero. `a` must be
-    /// the fine matrix the hierarchy was built from.
-    pub(super) fn apply(&self, a: &SymmetricCsr, r: &[f64], z: &mut [f64], work: &mut [f64]) {
-        self.cycle(0, a, r, z, work);
+    /// `z = B r` with `B` one symmetric V-cycle started from zero (computed in
+    /// the RCM numbering; `r` and `z` are in the caller's numbering).
+    pub(super) fn apply(&self, r: &[f64], z: &mut [f64], work: &mut [f64]) {
+        let n = self.perm.len();
+        let (rp, rest) = work.split_at_mut(n);
+        let (zp, rest) = rest.split_at_mut(n);
+        rp.iter_mut().zip(&self.perm).for_each(|(v, &p)| *v = r[p]);
+        self.cycle(0, rp, zp, rest);
+        self.perm
+            .iter()
+            .zip(zp.iter())
+            .for_each(|(&p, &v)| z[p] = v);
     }
 
-    fn cycle(&self, l: usize, a0: &SymmetricCsr, b: &[f64], x: &mut [f64], work: &mut [f64]) {
+    fn cycle(&self, l: usize, b: &[f64], x: &mut [f64], work: &mut [f64]) {
         if l == self.transitions.len() {
-            x.copy_from_slice(b);
-            self.coarsest
-                .solve_in_place(x)
-                .expect("coarsest level is factored and sized consistently");
+            match &self.coarsest {
+                Coarsest::Direct(direct) => {
+                    x.copy_from_slice(b);
+                    direct
+                        .solve_in_place(x)
+                        .expect("coarsest level is factored and sized consistently");
+                }
+                Coarsest::Smooth(inv_d) => {
+                    let a = &self.levels[l];
+                    let (x_old, _) = work.split_at_mut(a.n());
+                    forward_sweep_from_zero(a, inv_d, b, x);
+                    x_old.copy_from_slice(x);
+                    backward_sweep(a, inv_d, b, x, x_old);
+                }
+            }
             return;
         }
-        let a = if l == 0 { a0 } else { &self.coarse[l - 1] };
+        let a = &self.levels[l];
         let t = &self.transitions[l];
         let (n, nc) = (a.n(), t.r.nrows());
         forward_sweep_from_zero(a, &t.inv_l1_diag, b, x);
@@ -141,64 +201,27 @@ impl Amg {
         let (bc, rest) = rest.split_at_mut(nc);
         let (xc, rest) = rest.split_at_mut(nc);
         t.r.spmv(res, bc, false);
-        self.cycle(l + 1, a0, bc, xc, rest);
+        self.cycle(l + 1, bc, xc, rest);
         t.p.spmv(xc, x, true);
         res.copy_from_slice(x);
         backward_sweep(a, &t.inv_l1_diag, b, x, res);
     }
 
-    #[cfg(test)]
-    pub(super) fn profile(&self, a0: &SymmetricCsr, b0: &[f64]) {
-        use std::time::Instant;
-        for l in 0..self.transitions.len() {
-            let a = if l == 0 { a0 } else { &self.coarse[l - 1] };
-            let t = &self.transitions[l];
-            let n = a.n();
-            let b = &b0[..n];
-            let mut x = vec![0.0; n];
-            let mut res = vec![0.0; n];
-            let mut bc = vec![0.0; t.r.nrows()];
-            let reps = 20;
-            let s = Instant::now();
-            for _ in 0..reps {
-                forward_sweep_from_zero(a, &t.inv_l1_diag, b, &mut x);
-            }
-            let f = s.elapsed() / reps;
-            let s = Instant::now();
-            for _ in 0..reps {
-                a.residual_into(b, &x, &mut res);
-            }
-            let rr = s.elapsed() / reps;
-            let s = Instant::now();
-            for _ in 0..reps {
-                t.r.spmv(&res, &mut bc, false);
-            }
-            let rs = s.elapsed() / reps;
-            let s = Instant::now();
-            for _ in 0..reps {
-                t.p.spmv(&bc, &mut x, true);
-            }
-            let ps = s.elapsed() / reps;
-            let s = Instant::now();
-            for _ in 0..reps {
-                res.copy_from_slice(&x);
-                backward_sweep(a, &t.inv_l1_diag, b, &mut x, &res);
-            }
-            let bs = s.elapsed() / reps;
-            println!(
-                "level {l}: n {n} nnz {} nnzP {} fwd {f:?} res {rr:?} R {rs:?} P {ps:?} bwd {bs:?}",
-                a.nnz(),
-                t.p.col.len()
-            );
+    /// Work of one V-cycle in units of one fine-level matvec, counting stored
+    /// entries touched: `2.5 nnz(A_l)` per level (forward sweep from zero ½,
+    /// residual 1, backward sweep 1) plus `2 nnz(P_l)` for the transfers; the
+    /// coarsest solve counts `2 nnz(L)` (or `1.5 nnz` when smoothed).
+    pub(super) fn cost(&self) -> f64 {
+        let nnz0 = self.sizes[0].1 as f64;
+        let mut w = 0.0;
+        for (l, t) in self.transitions.iter().enumerate() {
+            w += 2.5 * self.levels[l].nnz() as f64 + 2.0 * t.p.col.len() as f64;
         }
-        let nc = self.sizes.last().unwrap().0;
-        let mut x = b0[..nc].to_vec();
-        let s = Instant::now();
-        for _ in 0..20 {
-            x.copy_from_slice(&b0[..nc]);
-            self.coarsest.solve_in_place(&mut x).unwrap();
-        }
-        println!("coarsest n {nc}: {:?}", s.elapsed() / 20);
+        w += match &self.coarsest {
+            Coarsest::Direct(d) => 2.0 * d.factor_nnz() as f64,
+            Coarsest::Smooth(_) => 1.5 * self.levels[self.levels.len() - 1].nnz() as f64,
+        };
+        w / nnz0
     }
 
     /// Levels, sizes and operator complexity.
@@ -207,11 +230,18 @@ impl Amg {
         let oc: f64 = self.sizes.iter().map(|s| s.1 as f64).sum::<f64>() / nnz0;
         let ns: Vec<String> = self.sizes.iter().map(|s| s.0.to_string()).collect();
         format!(
-            "SA-AMG ({} levels, n = [{}], operator complexity {:.2}, coarsest shift {:e})",
+            "SA-AMG ({} levels, n = [{}], operator complexity {:.2}, V-cycle ≈ {:.2} matvecs, coarsest: {})",
             self.sizes.len(),
             ns.join(", "),
             oc,
-            self.coarsest_shift
+            self.cost(),
+            match &self.coarsest {
+                Coarsest::Direct(_) if self.coarsest_shift > 0.0 => {
+                    format!("Cholesky of A + {:e}·diag(A)", self.coarsest_shift)
+                }
+                Coarsest::Direct(_) => "Cholesky".to_string(),
+                Coarsest::Smooth(_) => "symmetric Gauss–Seidel (coarsening stalled)".to_string(),
+            }
         )
     }
 }

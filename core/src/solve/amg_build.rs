@@ -8,6 +8,8 @@ use rayon::prelude::*;
 
 /// Rows per parallel task in the row-wise kernels below.
 const ROW_TASK: usize = 1024;
+/// Power iterations for the ρ(D⁻¹A) estimate.
+const POWER_ITERATIONS: usize = 15;
 /// Marker for "not aggregated".
 const NONE: u32 = u32::MAX;
 
@@ -163,8 +165,8 @@ pub(super) fn aggregate(a: &SymmetricCsr, theta: f64) -> (Vec<u32>, usize) {
         count += 1;
     }
     let phase1 = agg.clone();
-    for i in 0..n {
-        if agg[i] != NONE {
+    for (i, g) in agg.iter_mut().enumerate() {
+        if *g != NONE {
             continue;
         }
         let mut best: Option<(usize, f64)> = None;
@@ -174,7 +176,7 @@ pub(super) fn aggregate(a: &SymmetricCsr, theta: f64) -> (Vec<u32>, usize) {
             }
         }
         if let Some((j, _)) = best {
-            agg[i] = phase1[j];
+            *g = phase1[j];
         }
     }
     for i in 0..n {
@@ -218,7 +220,7 @@ pub(super) fn tentative(agg: &[u32], n_agg: usize) -> Csr {
     }
 }
 
-/// Estimates `ρ(D⁻¹A)` by 20 power iterations on `D^{-1/2} A D^{-1/2}` from a
+/// Estimates `ρ(D⁻¹A)` by 15 power iterations on `D^{-1/2} A D^{-1/2}` from a
 /// fixed pseudo-random start vector (Rayleigh quotient of the last iterate).
 pub(super) fn spectral_radius_dinv_a(a: &SymmetricCsr) -> f64 {
     let n = a.n();
@@ -228,7 +230,7 @@ pub(super) fn spectral_radius_dinv_a(a: &SymmetricCsr) -> f64 {
     u.iter_mut().for_each(|x| *x /= nu);
     let (mut t, mut w) = (vec![0.0; n], vec![0.0; n]);
     let mut rho = 0.0;
-    for _ in 0..20 {
+    for _ in 0..POWER_ITERATIONS {
         t.iter_mut()
             .zip(&u)
             .zip(&s)
@@ -237,7 +239,7 @@ pub(super) fn spectral_radius_dinv_a(a: &SymmetricCsr) -> f64 {
         w.iter_mut().zip(&s).for_each(|(w, s)| *w *= s);
         rho = dot(&u, &w);
         let nw = norm2(&w);
-        if !(nw > 0.0) {
+        if nw.is_nan() || nw <= 0.0 {
             break;
         }
         u.iter_mut().zip(&w).for_each(|(u, w)| *u = w / nw);
@@ -249,8 +251,8 @@ pub(super) fn spectral_radius_dinv_a(a: &SymmetricCsr) -> f64 {
 pub(super) fn smooth_prolongator(a: &SymmetricCsr, pt: &Csr, omega: f64) -> Csr {
     let mut ap = spgemm(a.row_ptr(), a.col_indices(), a.values(), pt);
     let d = a.diagonal();
-    for i in 0..ap.nrows() {
-        let f = -omega / d[i];
+    for (i, &di) in d.iter().enumerate() {
+        let f = -omega / di;
         let (s, e) = (ap.ptr[i], ap.ptr[i + 1]);
         ap.val[s..e].iter_mut().for_each(|v| *v *= f);
         for t in pt.ptr[i]..pt.ptr[i + 1] {
@@ -268,21 +270,59 @@ pub(super) fn smooth_prolongator(a: &SymmetricCsr, pt: &Csr, omega: f64) -> Csr 
 /// symmetric by averaging `(A_c[i][j] + A_c[j][i]) / 2`.
 pub(super) fn galerkin(a: &SymmetricCsr, p: &Csr, r: &Csr) -> SymmetricCsr {
     let ap = spgemm(a.row_ptr(), a.col_indices(), a.values(), p);
-    let mut ac = spgemm(&r.ptr, &r.col, &r.val, &ap);
+    let ac = spgemm(&r.ptr, &r.col, &r.val, &ap);
     let nc = ac.nrows();
-    for i in 0..nc {
-        for idx in ac.ptr[i]..ac.ptr[i + 1] {
-            let j = ac.col[idx] as usize;
-            if j <= i {
-                continue;
+    // Exact symmetrization, row-parallel: each entry reads its transpose.
+    let mut val = vec![0.0; ac.val.len()];
+    val.par_chunks_mut(ROW_TASK * 16)
+        .enumerate()
+        .for_each(|(c, out)| {
+            let first = c * ROW_TASK * 16;
+            // Row containing entry `first`.
+            let mut i = ac.ptr.partition_point(|&p| p <= first) - 1;
+            for (k, o) in out.iter_mut().enumerate() {
+                let idx = first + k;
+                while idx >= ac.ptr[i + 1] {
+                    i += 1;
+                }
+                let j = ac.col[idx] as usize;
+                let t = ac.col[ac.ptr[j]..ac.ptr[j + 1]]
+                    .binary_search(&(i as u32))
+                    .expect("Galerkin product is structurally symmetric");
+                *o = 0.5 * (ac.val[idx] + ac.val[ac.ptr[j] + t]);
             }
-            let k = ac.col[ac.ptr[j]..ac.ptr[j + 1]]
-                .binary_search(&(i as u32))
-                .expect("Galerkin product is structurally symmetric");
-            let avg = 0.5 * (ac.val[idx] + ac.val[ac.ptr[j] + k]);
-            ac.val[idx] = avg;
-            ac.val[ac.ptr[j] + k] = avg;
+        });
+    SymmetricCsr::from_parts(nc, ac.ptr, ac.col, val)
+}
+
+/// Drops entries `|p_ij| < eps · max_j |p_ij|` from each row and rescales the
+/// row so that its sum is preserved (keeps constants interpolated exactly).
+pub(super) fn truncate(p: &Csr, eps: f64) -> Csr {
+    let mut ptr = vec![0usize];
+    let (mut col, mut val) = (Vec::new(), Vec::new());
+    for i in 0..p.nrows() {
+        let r = p.ptr[i]..p.ptr[i + 1];
+        let max = p.val[r.clone()].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let sum: f64 = p.val[r.clone()].iter().sum();
+        let start = col.len();
+        let mut kept = 0.0;
+        for k in r {
+            if p.val[k].abs() >= eps * max {
+                col.push(p.col[k]);
+                val.push(p.val[k]);
+                kept += p.val[k];
+            }
         }
+        if kept != 0.0 {
+            let f = sum / kept;
+            val[start..].iter_mut().for_each(|v| *v *= f);
+        }
+        ptr.push(col.len());
     }
-    SymmetricCsr::from_parts(nc, ac.ptr, ac.col, ac.val)
+    Csr {
+        ncols: p.ncols,
+        ptr,
+        col,
+        val,
+    }
 }

@@ -251,24 +251,44 @@ impl SymmetricCsr {
         row_ptr.push(0);
         for &old in perm {
             let len = self.row_ptr[old + 1] - self.row_ptr[old];
-            row_ptr.push(row_ptr.last().copied().unwrap_or(0) + len);
+            row_ptr.push(row_ptr[row_ptr.len() - 1] + len);
         }
         let mut col = vec![0u32; self.nnz()];
         let mut val = vec![0.0; self.nnz()];
-        let mut buf: Vec<(u32, f64)> = Vec::new();
-        for (i, &old) in perm.iter().enumerate() {
-            let (c, v) = self.row(old);
-            buf.clear();
-            buf.extend(c.iter().zip(v).map(|(&j, &a)| (inv[j as usize] as u32, a)));
-            buf.sort_unstable_by_key(|e| e.0); // keys are unique within a row
-            for (k, &(j, a)) in buf.iter().enumerate() {
-                col[row_ptr[i] + k] = j;
-                val[row_ptr[i] + k] = a;
-            }
+        // Split the output into disjoint per-task row ranges; rows are
+        // independent, so the result does not depend on scheduling.
+        let mut tasks = Vec::new();
+        let (mut col_rest, mut val_rest) = (col.as_mut_slice(), val.as_mut_slice());
+        for start in (0..n).step_by(PERMUTE_TASK) {
+            let end = (start + PERMUTE_TASK).min(n);
+            let len = row_ptr[end] - row_ptr[start];
+            let (c, cr) = col_rest.split_at_mut(len);
+            let (v, vr) = val_rest.split_at_mut(len);
+            (col_rest, val_rest) = (cr, vr);
+            tasks.push((start, end, c, v));
         }
+        tasks
+            .into_par_iter()
+            .for_each(|(start, end, c_out, v_out)| {
+                let mut buf: Vec<(u32, f64)> = Vec::new();
+                let base = row_ptr[start];
+                for i in start..end {
+                    let (c, v) = self.row(perm[i]);
+                    buf.clear();
+                    buf.extend(c.iter().zip(v).map(|(&j, &a)| (inv[j as usize] as u32, a)));
+                    buf.sort_unstable_by_key(|e| e.0); // keys are unique within a row
+                    for (k, &(j, a)) in buf.iter().enumerate() {
+                        c_out[row_ptr[i] - base + k] = j;
+                        v_out[row_ptr[i] - base + k] = a;
+                    }
+                }
+            });
         Self::from_parts(n, row_ptr, col, val)
     }
 }
+
+/// Rows per parallel task in [`SymmetricCsr::permuted`].
+const PERMUTE_TASK: usize = 2048;
 
 fn validate(n: usize, triplets: &[(u32, u32, f64)]) -> Result<(), SolveError> {
     if n > u32::MAX as usize {

@@ -16,7 +16,7 @@ use super::vector::unit_hash;
 /// [`SymmetricCsr::from_triplets`] (one triplet per edge).
 ///
 /// # Panics
-/// If `nx·ny·nz` exceeds `u32::MAX` (fixture misuse).
+/// If `nx·ny·nz` exceeds `u32::MAX` or `shift` is not finite (fixture misuse).
 pub fn grid_laplacian_3d(nx: usize, ny: usize, nz: usize, shift: f64) -> SymmetricCsr {
     let n = nx * ny * nz;
     let dims = [nx, ny, nz].iter().filter(|&&e| e > 1).count() as f64;
@@ -39,7 +39,7 @@ pub fn grid_laplacian_3d(nx: usize, ny: usize, nz: usize, shift: f64) -> Symmetr
             }
         }
     }
-    SymmetricCsr::from_triplets(n, t).expect("grid fixture indices are in range")
+    SymmetricCsr::from_triplets(n, t).expect("grid fixture: indices in range and finite shift")
 }
 
 /// **Benchmark fixture.** Linear (P1) finite-element stiffness matrix of the

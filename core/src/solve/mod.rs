@@ -25,8 +25,12 @@
 //! All reductions (dot products, norms) are *ordered*: the vectors are cut into
 //! fixed chunks of [`REDUCTION_CHUNK`] entries (independent of the thread
 //! count), each chunk is summed sequentially, and the per-chunk partial sums
-//! are folded in index order. Triangular solves and Gauss–Seidel sweeps are
-//! sequential. The direct solver runs faer with `Par::Seq`.
+//! are folded in index order. IC(0) triangular solves are sequential; the AMG
+//! Gauss–Seidel smoother works on fixed blocks of rows (not per thread). The
+//! direct solver runs faer with `Par::Seq`. (faer selects SIMD kernels at run
+//! time, so direct-solver bits are reproducible per machine, not necessarily
+//! across CPUs with different instruction sets; the module's own kernels
+//! depend only on the compiled binary.)
 
 mod amg;
 mod amg_build;
@@ -39,7 +43,9 @@ mod precond;
 mod vector;
 
 #[cfg(test)]
-mod prof_tmp;
+mod tests;
+#[cfg(test)]
+mod tests_edge;
 
 pub use csr::SymmetricCsr;
 pub use direct::DirectSolver;
@@ -48,23 +54,32 @@ pub use pcg::PcgSolver;
 pub use vector::{REDUCTION_CHUNK, dot, norm2};
 
 /// Which preconditioner [`PcgSolver`] builds for its matrix.
+///
+/// Guidance (measured on ~100k-unknown 3-D Laplacians, 2 cores; see
+/// `examples/solve_bench.rs`): IC(0) has the best setup + one-solve total and
+/// is the default; AMG needs 4–5× fewer iterations and about half the work
+/// per solve, with an iteration count that stays flat as the mesh is refined,
+/// but its setup costs ~2–3 solves — prefer it for large or badly conditioned
+/// systems (pressure), or when one matrix serves several right-hand sides.
+/// Jacobi suits strongly diagonally dominant (mass-dominated) systems.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum PreconditionerKind {
     /// Diagonal scaling `M = diag(A)`. Cheapest setup, parallel apply, slowest
     /// convergence. Requires a strictly positive diagonal.
     Jacobi,
     /// Zero-fill incomplete Cholesky `M = L Lᵀ` on the lower-triangle pattern of
-    /// `A`, computed after a reverse Cuthill–McKee reordering. If a pivot is
-    /// non-positive or tiny, the factorization is retried on
+    /// `A`, computed after a reverse Cuthill–McKee reordering (better cache
+    /// behaviour and no dependence on the input numbering). If a pivot is
+    /// non-positive or tiny (`≤ 1e-12 a_ii`), the factorization is retried on
     /// `A + α diag(A)` with `α = 1e-3, 2e-3, 4e-3, …` (Manteuffel shift).
     /// Apply is two sequential triangular solves.
+    #[default]
     IncompleteCholesky,
     /// Smoothed-aggregation algebraic multigrid, one symmetric V(1,1) cycle per
     /// application (forward Gauss–Seidel pre-smoothing, backward Gauss–Seidel
     /// post-smoothing, Galerkin coarse operators, sparse Cholesky on the
     /// coarsest level), so the preconditioner is a fixed SPD operator and CG
-    /// stays valid. Best iteration counts on large 3-D problems.
-    #[default]
+    /// stays valid.
     Amg,
 }
 
@@ -79,7 +94,7 @@ pub struct SolveSettings {
     /// Maximum number of CG iterations before returning
     /// [`SolveError::NotConverged`] (default 2000).
     pub max_iterations: usize,
-    /// Preconditioner to build (default [`PreconditionerKind::Amg`]).
+    /// Preconditioner to build (default [`PreconditionerKind::IncompleteCholesky`]).
     pub preconditioner: PreconditionerKind,
 }
 

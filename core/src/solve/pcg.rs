@@ -61,6 +61,15 @@ impl<'a> PcgSolver<'a> {
         self.precond.summary()
     }
 
+    /// Work of one preconditioner application in units of one matvec with
+    /// the bound matrix, counting stored matrix/factor entries touched
+    /// (Jacobi 0, IC(0) `2 nnz(L)/nnz(A)`, AMG the whole V-cycle). A solve
+    /// costs about `iterations · (1 + preconditioner_cost())` matvecs plus
+    /// vector updates.
+    pub fn preconditioner_cost(&self) -> f64 {
+        self.precond.cost(self.a)
+    }
+
     /// Solves `A x = b` by PCG starting from the `x` passed in.
     ///
     /// Stops when the residual `‖b − A x‖₂ ≤ max(rel_tol · ‖b‖₂, abs_tol)`. The
@@ -139,7 +148,7 @@ impl<'a> PcgSolver<'a> {
         let mut restart = true;
         let mut it = 0;
         while it < self.settings.max_iterations {
-            let rz_new = self.precond.apply_dot(a, &r, &mut z, &mut work);
+            let rz_new = self.precond.apply_dot(&r, &mut z, &mut work);
             if !rz_new.is_finite() {
                 return Err(nonfinite(it));
             }

@@ -9,7 +9,7 @@ use super::{PreconditionerKind, SolveError, SymmetricCsr};
 pub(super) enum Preconditioner {
     Jacobi(Jacobi),
     Ic0(Ic0),
-    Amg(Amg),
+    Amg(Box<Amg>),
 }
 
 impl Preconditioner {
@@ -18,20 +18,13 @@ impl Preconditioner {
         Ok(match kind {
             PreconditionerKind::Jacobi => Self::Jacobi(Jacobi::new(a)?),
             PreconditionerKind::IncompleteCholesky => Self::Ic0(Ic0::new(a, true)?),
-            PreconditionerKind::Amg => Self::Amg(Amg::new(a)?),
+            PreconditionerKind::Amg => Self::Amg(Box::new(Amg::new(a)?)),
         })
     }
 
-    /// `z = M⁻¹ r`; returns the ordered dot product `rᵀ z`. `a` must be the
-    /// matrix the preconditioner was built for; `work` is scratch space sized
-    /// by [`Self::work_len`].
-    pub(super) fn apply_dot(
-        &self,
-        a: &SymmetricCsr,
-        r: &[f64],
-        z: &mut [f64],
-        work: &mut [f64],
-    ) -> f64 {
+    /// `z = M⁻¹ r`; returns the ordered dot product `rᵀ z`. `work` is scratch
+    /// space sized by [`Self::work_len`].
+    pub(super) fn apply_dot(&self, r: &[f64], z: &mut [f64], work: &mut [f64]) -> f64 {
         match self {
             Self::Jacobi(j) => j.apply_dot(r, z),
             Self::Ic0(ic) => {
@@ -39,7 +32,7 @@ impl Preconditioner {
                 dot(r, z)
             }
             Self::Amg(amg) => {
-                amg.apply(a, r, z, work);
+                amg.apply(r, z, work);
                 dot(r, z)
             }
         }
@@ -54,6 +47,16 @@ impl Preconditioner {
         }
     }
 
+    /// Work of one application in units of one matvec with `a` (stored
+    /// entries touched; vector operations not counted).
+    pub(super) fn cost(&self, a: &SymmetricCsr) -> f64 {
+        match self {
+            Self::Jacobi(_) => 0.0,
+            Self::Ic0(ic) => 2.0 * ic.val.len() as f64 / a.nnz() as f64,
+            Self::Amg(amg) => amg.cost(),
+        }
+    }
+
     /// One-line human-readable description (kind, shift, levels, …).
     pub(super) fn summary(&self) -> String {
         match self {
@@ -62,7 +65,7 @@ impl Preconditioner {
                 "IC(0) (n = {}, nnz(L) = {}, shift α = {:e}, ordering = {})",
                 ic.n(),
                 ic.val.len(),
-                ic.shift,
+                ic.shift(),
                 if ic.perm.is_some() { "RCM" } else { "natural" }
             ),
             Self::Amg(amg) => amg.summary(),
@@ -197,6 +200,11 @@ impl Ic0 {
         self.ptr.len() - 1
     }
 
+    /// Manteuffel shift α that was needed (0 if the plain IC(0) succeeded).
+    pub(super) fn shift(&self) -> f64 {
+        self.shift
+    }
+
     /// `z = (L Lᵀ)⁻¹ r` (in the permuted numbering), sequential substitutions.
     pub(super) fn apply(&self, r: &[f64], z: &mut [f64], work: &mut [f64]) {
         let n = self.n();
@@ -266,7 +274,7 @@ fn factor(
         for k in s..=e {
             marker[col[k] as usize] = usize::MAX;
         }
-        if !(d > PIVOT_TOL * a_ii) || !d.is_finite() {
+        if d.is_nan() || d <= PIVOT_TOL * a_ii || !d.is_finite() {
             return Err((i, d));
         }
         l[e] = d.sqrt();

@@ -62,9 +62,9 @@ pub fn norm2(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
 }
 
-/// `y[i] = f(i_chunk_slice...)` style helper: runs `f(chunk_index, chunk)` over
-/// `REDUCTION_CHUNK`-sized chunks of `out` in parallel and folds the returned
-/// partials in order. `f` must compute its partial sequentially.
+/// Runs `f(chunk_index, chunk)` over the `REDUCTION_CHUNK`-sized chunks of
+/// `out` (in parallel; `f` fills its chunk and returns a sequentially computed
+/// partial sum) and folds the partials in chunk order.
 pub(super) fn chunked_map_reduce<F>(out: &mut [f64], f: F) -> f64
 where
     F: Fn(usize, &mut [f64]) -> f64 + Sync + Send,
