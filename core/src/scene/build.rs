@@ -168,6 +168,48 @@ pub fn add_tet_dome(
     });
 }
 
+/// Adds a puddle of tets on the plane z = 0 over the disk of radius `radius` centred on the
+/// z axis, whose top follows `height(r)` (clamped below by `min_height`): a lattice of
+/// `cells` columns per diameter and `layers` layers, each column's z scaled by its height.
+/// Masses are recomputed from the mapped tets. Used for the Huppert spreading case, whose
+/// initial state is the similarity profile itself.
+#[allow(clippy::too_many_arguments)]
+pub fn add_tet_puddle(
+    c: &mut Complex,
+    radius: f64,
+    cells: usize,
+    layers: usize,
+    height: &dyn Fn(f64) -> f64,
+    min_height: f64,
+    attr: ShapeAttributes,
+) {
+    let first_particle = c.particles.len();
+    let first_tet = c.tets.len();
+    let r = DVec3::new(radius, radius, 0.0);
+    add_tet_block(
+        c,
+        -r,
+        r + DVec3::Z,
+        [cells, cells, layers],
+        [false; 3],
+        attr,
+        &|x| (x.x * x.x + x.y * x.y).sqrt() <= radius,
+    );
+    for x in &mut c.particles.x[first_particle..] {
+        let rr = (x.x * x.x + x.y * x.y).sqrt();
+        x.z *= height(rr).max(min_height);
+    }
+    for m in &mut c.particles.mass[first_particle..] {
+        *m = 0.0;
+    }
+    for t in first_tet..c.tets.len() {
+        let v = c.tet_signed_volume(t);
+        for &p in &c.tets[t] {
+            c.particles.mass[p as usize] += attr.density * v / 4.0;
+        }
+    }
+}
+
 /// Adds a rectangular sheet of free triangles in the plane spanned by `u` and `v` from
 /// `origin`, `cells` quads per side, thickness λ. Directions flagged in `periodic` wrap
 /// around (the edge vector must span the domain period).

@@ -5,6 +5,7 @@
 pub mod common;
 pub mod film;
 pub mod heat;
+pub mod huppert;
 pub mod profile;
 pub mod rest;
 pub mod trouton;
@@ -95,6 +96,10 @@ pub const CASES: &[Case] = &[
     Case {
         name: "rest",
         run: rest::rest,
+    },
+    Case {
+        name: "huppert",
+        run: huppert::huppert,
     },
     Case {
         name: "conservation",

@@ -1,0 +1,128 @@
+//! Viscous drop spreading on the canvas (Huppert 1982; VERIFICATION.md §3).
+//!
+//! A Newtonian puddle on a no-slip plane, started *on* the similarity solution
+//! h(r, t0) = (V/r_N²)(4/(3π))(1 − r²/r_N²)^(1/3) with r_N(t0) = R0, is run while the fixed
+//! topology allows (up to 8 t0, or until a tet has lost 80 % of its volume). The front radius follows from
+//! the centre height, r_N = (4V/(3π h(0,t)))^(1/2) (the centre is far from the contact-line
+//! mesh, which a fixed Lagrangian topology resolves poorly); a least-squares fit of
+//! log r_N against log t over the window gives the exponent (1/8 ± 0.01), and the prefactor
+//! c of r_N = c (g V³ t/(3ν))^(1/8) fitted with the exponent held at 1/8 must be within 5 %
+//! of 0.8939. The outermost particle radius is reported alongside.
+
+use glam::DVec3;
+
+use super::common::{self, attr, fit_line, newtonian};
+use super::film::canvas;
+use super::CaseResult;
+use crate::complex::Domain;
+use crate::scene::build;
+
+const RHO: f64 = 1000.0;
+const MU: f64 = 10.0;
+const G: f64 = 9.81;
+const PREFACTOR: f64 = 0.8939;
+
+/// Runs the case; returns (exponent, prefactor, detail).
+pub fn run_huppert(cells: usize, layers: usize, t_factor: f64) -> Result<(f64, f64, String), String> {
+    let r0 = 0.02;
+    let h0 = 2e-3;
+    let v_target = 3.0 * std::f64::consts::PI * r0 * r0 * h0 / 4.0;
+    let nu = MU / RHO;
+    let t0 = 3.0 * nu * (r0 / PREFACTOR).powi(8) / (G * v_target.powi(3));
+    let profile = |r: f64| h0 * (1.0 - (r / r0).powi(2)).max(0.0).powf(1.0 / 3.0);
+    let mut c = common::complex(Domain::OPEN);
+    let dx = 2.0 * r0 / cells as f64;
+    // The similarity profile's rim has zero height; clamp it to 0.3 h0 so rim tets are not
+    // slivers (a blunt front, which the fit window starts after).
+    let clamp = 0.3;
+    build::add_tet_puddle(&mut c, r0, cells, layers, &profile, clamp * h0, attr(RHO, dx));
+    let mut m = newtonian(MU, RHO, 0.0);
+    m.friction = 1e6;
+    let mut s = common::settings(t0 / 50.0);
+    s.gravity = DVec3::new(0.0, 0.0, -G);
+    s.cfl = 0.5;
+    s.contact.margin = 1e-6 * dx;
+    s.contact.mu_ref = 1e-3;
+    s.solver.relative_tolerance = 1e-9;
+    let mut sim = common::simulation(c, m, vec![canvas()], s);
+    let volume = sim.volume().map_err(|e| e.to_string())?;
+    let v0 = volume;
+    let mut ts = Vec::new();
+    let mut rs = Vec::new();
+    let mut front = Vec::new();
+    let t_end = t_factor * t0;
+    let vol_init: Vec<f64> = (0..sim.complex.tets.len()).map(|t| sim.complex.tet_signed_volume(t)).collect();
+    // Time is counted from the similarity origin: the run starts at t = t0. It stops at
+    // t_end, or when the worst tet has lost 80 % of its volume (the fixed topology's limit,
+    // before an element inverts).
+    sim.time = t0;
+    let mut quality = 1.0;
+    while sim.time < t_end * (1.0 - 1e-12) && quality > 0.2 {
+        sim.step(t_end - sim.time).map_err(|e| e.to_string())?;
+        let p = &sim.complex.particles;
+        let hc = p.x.iter().map(|x| x.z).fold(0.0, f64::max);
+        ts.push(sim.time);
+        rs.push((4.0 * volume / (3.0 * std::f64::consts::PI * hc)).sqrt());
+        front.push(p.x.iter().map(|x| (x.x * x.x + x.y * x.y).sqrt()).fold(0.0, f64::max));
+        quality = (0..sim.complex.tets.len())
+            .map(|t| sim.complex.tet_signed_volume(t) / vol_init[t])
+            .fold(f64::INFINITY, f64::min);
+    }
+    let samples = ts.len();
+    if samples < 8 || ts[samples - 1] < 1.5 * t0 {
+        return Err(format!(
+            "the fixed topology allowed only t = {t0:.1}..{:.1} s ({samples} steps) before a tet lost 80 % of its volume: too short a window to fit",
+            ts.last().copied().unwrap_or(t0)
+        ));
+    }
+    let v1 = sim.volume().map_err(|e| e.to_string())?;
+    // Fit over the later half of the window in log time (after the transient from the
+    // clamped rim).
+    let t_mid = (t0 * ts[samples - 1]).sqrt();
+    let skip = ts.iter().position(|&t| t >= t_mid).unwrap_or(0).min(samples - 4);
+    let lt: Vec<f64> = ts[skip..].iter().map(|t| t.ln()).collect();
+    let lr: Vec<f64> = rs[skip..].iter().map(|r| r.ln()).collect();
+    let (exponent, _) = fit_line(&lt, &lr);
+    let scale = |t: f64| (G * volume.powi(3) * t / (3.0 * nu)).powf(0.125);
+    let prefactor = (ts[skip..]
+        .iter()
+        .zip(&rs[skip..])
+        .map(|(&t, &r)| (r / scale(t)).ln())
+        .sum::<f64>()
+        / (samples - skip) as f64)
+        .exp();
+    let detail = format!(
+        "{} particles, {} tets, {} steps, fitted over t = {:.1}..{:.1} s (run t0 = {t0:.1} s to {:.2} t0; worst tet volume ratio {quality:.2}): r_N {:.4e} → {:.4e} m (front particle {:.4e} → {:.4e} m); exponent {:.4} (1/8), prefactor {:.4} ({PREFACTOR}); volume drift {:.2e}",
+        sim.complex.particles.len(),
+        sim.complex.tets.len(),
+        sim.step_index,
+        ts[skip],
+        ts[samples - 1],
+        ts[samples - 1] / t0,
+        rs[skip],
+        rs[samples - 1],
+        front[skip],
+        front[samples - 1],
+        exponent,
+        prefactor,
+        (v1 - v0).abs() / v0
+    );
+    Ok((exponent, prefactor, detail))
+}
+
+/// `huppert`.
+pub fn huppert(quick: bool) -> Vec<CaseResult> {
+    let (cells, layers) = if quick { (12, 2) } else { (16, 3) };
+    match run_huppert(cells, layers, 8.0) {
+        Ok((e, c, detail)) => vec![
+            CaseResult::new("huppert/exponent", (e - 0.125).abs(), 0.01, detail.clone()),
+            CaseResult::new(
+                "huppert/prefactor",
+                (c / PREFACTOR - 1.0).abs(),
+                0.05,
+                format!("prefactor {c:.4} vs {PREFACTOR}"),
+            ),
+        ],
+        Err(m) => vec![CaseResult::failed("huppert", 0.01, m)],
+    }
+}
