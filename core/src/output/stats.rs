@@ -48,8 +48,8 @@ impl FrameStats {
             .map(|(k, v)| (k.to_string(), v))
             .collect();
         let mut solver_iterations = BTreeMap::new();
-        for (stage, it, _) in std::mem::take(&mut sim.solve_stats).solves {
-            *solver_iterations.entry(stage.to_string()).or_insert(0) += it;
+        for r in std::mem::take(&mut sim.solve_stats).solves {
+            *solver_iterations.entry(r.stage.to_string()).or_insert(0) += r.iterations;
         }
         FrameStats {
             frame,

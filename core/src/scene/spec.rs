@@ -16,11 +16,8 @@ use crate::step::{Settings, Simulation, SolverPath};
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     /// The file could not be read.
-    #[error("{file}: cannot read: {source}")]
-    Io {
-        file: String,
-        source: std::io::Error,
-    },
+    #[error("{file}: cannot read: {cause}")]
+    Io { file: String, cause: std::io::Error },
     /// TOML syntax or schema error (toml reports line, column and key).
     #[error("{file}: {message}")]
     Parse { file: String, message: String },
@@ -138,9 +135,11 @@ pub struct MaterialSpec {
     pub model: Option<String>,
     /// Newtonian viscosity (Pa·s).
     pub mu: Option<f64>,
-    /// Low-shear viscosity μ0 (Pa·s).
+    /// Low-shear viscosity μ0 (Pa·s); also accepted as `mu_low_shear`.
+    #[serde(alias = "mu_low_shear")]
     pub mu0: Option<f64>,
-    /// High-shear viscosity μ∞ (Pa·s).
+    /// High-shear viscosity μ∞ (Pa·s); also accepted as `mu_high_shear`.
+    #[serde(alias = "mu_high_shear")]
     pub mu_inf: Option<f64>,
     /// Carreau–Yasuda Λ (s).
     pub lambda: Option<f64>,
@@ -276,9 +275,9 @@ impl Scene {
     /// Reads and parses a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| SceneError::Io {
             file: file.clone(),
-            source,
+            cause,
         })?;
         Scene::parse(&text, &file)
     }
@@ -329,6 +328,8 @@ impl Scene {
                     })?;
                     if let Some(law) = &law {
                         mat.law = law.clone();
+                        // The preset's declared behaviour described its own law.
+                        mat.expect = None;
                     }
                     mat
                 }
@@ -368,9 +369,44 @@ impl Scene {
     }
 
     fn law(&self, key: &str, m: &MaterialSpec) -> Result<Option<ViscosityLaw>, SceneError> {
+        let given: Vec<(&str, bool)> = vec![
+            ("mu", m.mu.is_some()),
+            ("mu0", m.mu0.is_some()),
+            ("mu_inf", m.mu_inf.is_some()),
+            ("lambda", m.lambda.is_some()),
+            ("alpha", m.alpha.is_some()),
+            ("n", m.n.is_some()),
+            ("gamma_c", m.gamma_c.is_some()),
+            ("q", m.q.is_some()),
+            ("tau0", m.tau0.is_some()),
+        ];
         let Some(model) = &m.model else {
+            if let Some((name, _)) = given.iter().find(|g| g.1) {
+                return Err(self.invalid(
+                    format!("{key}.{name}"),
+                    "a viscosity parameter needs `model` (newtonian, carreau-yasuda or bingham); \
+                     to change a preset's law, give `model` and all its parameters",
+                ));
+            }
             return Ok(None);
         };
+        let allowed: &[&str] = match model.as_str() {
+            "newtonian" => &["mu"],
+            "carreau-yasuda" => &["mu0", "mu_inf", "lambda", "alpha", "n"],
+            "bingham" => &["mu0", "mu_inf", "gamma_c", "q", "tau0"],
+            _ => &[],
+        };
+        if !allowed.is_empty() {
+            if let Some((name, _)) = given.iter().find(|g| g.1 && !allowed.contains(&g.0)) {
+                return Err(self.invalid(
+                    format!("{key}.{name}"),
+                    format!(
+                        "`{name}` is not a parameter of model '{model}' (it takes {})",
+                        allowed.join(", ")
+                    ),
+                ));
+            }
+        }
         let get = |name: &str, v: Option<f64>| {
             v.ok_or_else(|| {
                 self.invalid(
@@ -415,6 +451,45 @@ impl Scene {
         self.positive("simulation.cfl", s.cfl)?;
         self.positive("simulation.max_dt", s.max_dt)?;
         self.positive("simulation.tolerance", s.tolerance)?;
+        if s.tolerance >= 1.0 {
+            return Err(self.invalid(
+                "simulation.tolerance",
+                format!(
+                    "a relative residual tolerance must be < 1, got {}",
+                    s.tolerance
+                ),
+            ));
+        }
+        if s.max_iterations == 0 {
+            return Err(self.invalid("simulation.max_iterations", "must be at least 1"));
+        }
+        if !s.gravity.iter().all(|g| g.is_finite()) {
+            return Err(self.invalid(
+                "simulation.gravity",
+                format!("must be finite, got {:?}", s.gravity),
+            ));
+        }
+        if !(s.min_thickness >= 0.0 && s.min_thickness.is_finite()) {
+            return Err(self.invalid(
+                "simulation.min_thickness",
+                format!("must be ≥ 0 m, got {}", s.min_thickness),
+            ));
+        }
+        if !(0.0..=1.0).contains(&s.volume_correction) {
+            return Err(self.invalid(
+                "simulation.volume_correction",
+                format!("must lie in [0, 1], got {}", s.volume_correction),
+            ));
+        }
+        if s.duration / s.frame_interval > 1e6 {
+            return Err(self.invalid(
+                "simulation.frame_interval",
+                format!(
+                    "{} s gives more than a million frames over {} s",
+                    s.frame_interval, s.duration
+                ),
+            ));
+        }
         if !(0.0..=1.0).contains(&s.flip) {
             return Err(self.invalid(
                 "simulation.flip",
@@ -492,6 +567,18 @@ impl Scene {
                 max_friction: s.max_friction,
             },
         };
+        settings.contact.validate().map_err(|e| {
+            let key = match &e {
+                crate::contact::ContactError::InvalidSetting { setting, .. } => match *setting {
+                    "margin" => "simulation.contact_margin",
+                    "mu_ref" => "simulation.friction_reference_viscosity",
+                    "max_friction" => "simulation.max_friction",
+                    _ => "simulation",
+                },
+                _ => "simulation",
+            };
+            self.invalid(key, e.to_string())
+        })?;
         Ok(Simulation::new(complex, materials, solids, settings))
     }
 
@@ -609,7 +696,10 @@ impl Scene {
                 }
                 let n = cells_n(1)?[0];
                 let t = self.positive(&format!("{key}.thickness"), sh.thickness.unwrap_or(-1.0))?;
-                let len: f64 = pts.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+                let mut len: f64 = pts.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+                if sh.closed {
+                    len += (pts[0] - pts[pts.len() - 1]).length();
+                }
                 attr.length_scale = sh.length_scale.unwrap_or(len / n as f64);
                 build::add_filament(c, &pts, n, t, sh.closed, attr);
             }

@@ -33,8 +33,9 @@ pub fn solve_heat(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(), St
     let mut t_new = t_old.clone();
     let mut solver = Solver::new(sim, &nm.matrix, "heat", 0.0)?;
     let report = solver.solve(&rhs, &mut t_new)?;
+    let cost = solver.preconditioner_cost();
     solver.finish(sim);
-    sim.solve_stats.record("heat", &report);
+    sim.solve_stats.record("heat", &report, cost);
     let flip = sim.settings.flip;
     frame
         .transfer

@@ -73,12 +73,12 @@ pub struct Settings {
 #[derive(Debug, thiserror::Error)]
 pub enum StepError {
     /// A linear solve failed.
-    #[error("step {step} (t = {time:.6} s), stage '{stage}': {source}")]
+    #[error("step {step} (t = {time:.6} s), stage '{stage}': {cause}")]
     Solve {
         step: u64,
         time: f64,
         stage: &'static str,
-        source: SolveError,
+        cause: SolveError,
     },
     /// A degenerate or inverted element.
     #[error("step {step} (t = {time:.6} s), stage '{stage}': {what}")]
@@ -101,16 +101,35 @@ pub enum StepError {
     },
 }
 
-/// Linear-solve statistics of one step, per stage.
+/// One linear solve's figures.
+#[derive(Clone, Copy, Debug)]
+pub struct SolveRecord {
+    /// The stage that solved ("pressure", "viscosity", "heat").
+    pub stage: &'static str,
+    /// CG iterations (0 for the direct path).
+    pub iterations: usize,
+    /// True relative residual at exit.
+    pub relative_residual: f64,
+    /// Work in matrix–vector-product equivalents: products with A plus preconditioner
+    /// applications weighted by their cost (0 for the direct path).
+    pub matvec_equivalents: f64,
+}
+
+/// Linear-solve statistics, per solve, since the last reset.
 #[derive(Clone, Debug, Default)]
 pub struct SolveStats {
-    /// (stage name, iterations, relative residual) for every solve of the step.
-    pub solves: Vec<(&'static str, usize, f64)>,
+    /// Every solve, in order.
+    pub solves: Vec<SolveRecord>,
 }
 
 impl SolveStats {
-    fn record(&mut self, stage: &'static str, r: &SolveReport) {
-        self.solves.push((stage, r.iterations, r.relative_residual));
+    fn record(&mut self, stage: &'static str, r: &SolveReport, preconditioner_cost: f64) {
+        self.solves.push(SolveRecord {
+            stage,
+            iterations: r.iterations,
+            relative_residual: r.relative_residual,
+            matvec_equivalents: r.matvecs as f64 + r.iterations as f64 * preconditioner_cost,
+        });
     }
 }
 
@@ -300,12 +319,18 @@ impl Simulation {
         })
     }
 
-    /// The time step the CFL condition allows now: `cfl · min h / max |v|`, capped by
-    /// `max_dt`.
+    /// The time step the CFL condition allows now: `cfl · min h / (max |v| + √(h |g|))`,
+    /// capped by `max_dt`. The gravity term bounds the step of a body starting from rest by
+    /// the time it takes to fall about one length scale (Bridson's estimate).
     pub fn cfl_dt(&self) -> f64 {
         let p = &self.complex.particles;
-        let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
         let hmin = p.length_scale.iter().copied().fold(f64::INFINITY, f64::min);
+        let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max)
+            + if hmin.is_finite() {
+                (hmin * self.settings.gravity.length()).sqrt()
+            } else {
+                0.0
+            };
         if vmax > 0.0 && hmin.is_finite() {
             (self.settings.cfl * hmin / vmax).min(self.settings.max_dt)
         } else {

@@ -31,6 +31,8 @@ use crate::ops::{ParticleGradient, ParticleMetric, assemble_normal_matrix};
 pub const SHEET_MEMBRANE_FACTOR: f64 = 2.0;
 /// See [`SHEET_MEMBRANE_FACTOR`].
 pub const FILAMENT_MEMBRANE_FACTOR: f64 = 1.0;
+/// Relative diagonal added on tet-vertex DOFs of the projection (see [`project_with_target`]).
+pub const PRESSURE_REGULARIZATION: f64 = 1e-9;
 
 /// Stage 7: the projection. `target_divergence` (m³/s per DOF) is added to the right-hand
 /// side (fiber furrows, paper §7); `None` for zero.
@@ -47,6 +49,7 @@ pub fn project_with_target(
 ) -> Result<(), StepError> {
     let dofs = &sim.topology.dofs;
     let n = dofs.len;
+    let n_tet = dofs.tet_len();
     if n == 0 {
         return Ok(());
     }
@@ -96,6 +99,17 @@ pub fn project_with_target(
             diag[d] = rho_dof[d] * frame.volumes.dof[d] / (dt * c * mu_dof[d]);
         } else {
             fixed[d] = true;
+        }
+    }
+    // Equal-order (P1–P1) tets leave near-null pressure modes that do not move the velocity
+    // (G q ≈ 0, BRIEF §4.5); a relative 1e-9 of the diagonal on tet DOFs makes the matrix
+    // definite so the direct path factors it, at no visible cost to the velocity.
+    for i in 0..np {
+        let (ds, cs) = g.row(i);
+        for (&d, &c) in ds.iter().zip(cs) {
+            if (d as usize) < n_tet {
+                diag[d as usize] += PRESSURE_REGULARIZATION * c.dot(metric[i] * c);
+            }
         }
     }
     let nm = assemble_normal_matrix(
@@ -169,8 +183,9 @@ pub fn project_with_target(
     let floor = 1e-13 * rhs_abs.iter().map(|x| x * x).sum::<f64>().sqrt();
     let mut solver = Solver::new(sim, &nm.matrix, "pressure", floor)?;
     let report = solver.solve(&rhs, &mut q)?;
+    let cost = solver.preconditioner_cost();
     solver.finish(sim);
-    sim.solve_stats.record("pressure", &report);
+    sim.solve_stats.record("pressure", &report, cost);
 
     let gq = g.apply(&q);
     for (i, v) in sim.complex.particles.v.iter_mut().enumerate() {

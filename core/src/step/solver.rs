@@ -36,11 +36,11 @@ impl<'a> Solver<'a> {
         absolute_tolerance: f64,
     ) -> Result<Self, StepError> {
         let (step, time) = (sim.step_index, sim.time);
-        let err = |source| StepError::Solve {
+        let err = |cause| StepError::Solve {
             step,
             time,
             stage,
-            source,
+            cause,
         };
         let kind = match sim.settings.solver_path {
             SolverPath::Iterative => {
@@ -72,12 +72,20 @@ impl<'a> Solver<'a> {
             Kind::Iterative(s) => s.solve(b, x),
             Kind::Direct(d) => d.solve(b, x),
         };
-        r.map_err(|source| StepError::Solve {
+        r.map_err(|cause| StepError::Solve {
             step: self.step,
             time: self.time,
             stage: self.stage,
-            source,
+            cause,
         })
+    }
+
+    /// Cost of one preconditioner application in matvecs (0 for the direct path).
+    pub fn preconditioner_cost(&self) -> f64 {
+        match &self.kind {
+            Kind::Iterative(s) => s.preconditioner_cost(),
+            Kind::Direct(_) => 0.0,
+        }
     }
 
     /// Returns a direct factorization to the cache for reuse next step.

@@ -154,7 +154,8 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
             u_star[k].clone()
         };
         let report = solver.solve(&rhs, &mut x)?;
-        sim.solve_stats.record("viscosity", &report);
+        sim.solve_stats
+            .record("viscosity", &report, solver.preconditioner_cost());
         u_new[k] = x;
     }
     solver.finish(sim);

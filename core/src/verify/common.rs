@@ -82,3 +82,33 @@ pub fn observed_order(h: &[f64], err: &[f64]) -> f64 {
         .map(|(h, e)| (e[0] / e[1]).ln() / (h[0] / h[1]).ln())
         .fold(f64::INFINITY, f64::min)
 }
+
+/// Cost figures of one verification run (for `furrow bench`).
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct RunFigures {
+    /// Time steps taken.
+    pub steps: u64,
+    /// Linear-solver iterations, all solves.
+    pub iterations: usize,
+    /// Matrix–vector-product equivalents, all solves.
+    pub matvec_equivalents: f64,
+    /// Wall-clock seconds of the stepping (reporting only; nothing in the simulation reads it).
+    pub seconds: f64,
+}
+
+impl RunFigures {
+    /// Adds up the solver records the simulation has collected so far.
+    pub fn collect(sim: &Simulation, seconds: f64) -> Self {
+        RunFigures {
+            steps: sim.step_index,
+            iterations: sim.solve_stats.solves.iter().map(|r| r.iterations).sum(),
+            matvec_equivalents: sim
+                .solve_stats
+                .solves
+                .iter()
+                .map(|r| r.matvec_equivalents)
+                .sum(),
+            seconds,
+        }
+    }
+}

@@ -31,12 +31,28 @@ pub fn canvas() -> Solid {
     )
 }
 
-/// Runs a film with the given law; returns (relative L2 error, volume drift, detail).
+/// One film run's results.
+#[derive(Clone, Debug)]
+pub struct FilmRun {
+    /// Relative L2 error of the particle velocities against the steady profile.
+    pub error: f64,
+    /// Relative volume drift over the run.
+    pub volume_drift: f64,
+    /// What was measured, in words.
+    pub detail: String,
+    /// Cost.
+    pub figures: super::common::RunFigures,
+}
+
+/// Runs a film with the given law from rest to 8 viscous times `ρh²/μ`. With `cfl = None`
+/// the step is a tenth of the viscous time; with `Some(c)` it is the CFL step
+/// `c · h / max|v|`, capped at the viscous time (the first step, from rest, takes the cap).
 pub fn run_film(
     law: ViscosityLaw,
     nz: usize,
     viscous_time: f64,
-) -> Result<(f64, f64, String), String> {
+    cfl: Option<f64>,
+) -> Result<FilmRun, String> {
     let cells_xy = 3;
     let dx = H / nz as f64;
     let lx = cells_xy as f64 * dx;
@@ -54,17 +70,26 @@ pub fn run_film(
     );
     let mut m = Material::new("film", RHO, law.clone());
     m.friction = 1e6;
-    let mut s = common::settings(viscous_time / 10.0);
+    let mut s = match cfl {
+        None => common::settings(viscous_time / 10.0),
+        Some(c) => {
+            let mut s = common::settings(viscous_time);
+            s.cfl = c;
+            s
+        }
+    };
     s.gravity = DVec3::new(G * THETA.sin(), 0.0, -G * THETA.cos());
     s.contact.margin = 1e-6 * dx;
     s.contact.mu_ref = 1e-3;
     let mut sim = common::simulation(c, m, vec![canvas()], s);
     let v0 = sim.volume().map_err(|e| e.to_string())?;
     let t_end = 8.0 * viscous_time;
+    let clock = std::time::Instant::now();
     while sim.time < t_end * (1.0 - 1e-12) {
         let left = t_end - sim.time;
         sim.step(left).map_err(|e| e.to_string())?;
     }
+    let figures = super::common::RunFigures::collect(&sim, clock.elapsed().as_secs_f64());
     let v1 = sim.volume().map_err(|e| e.to_string())?;
     let gs = RHO * G * THETA.sin();
     let profile = film_profile(&law, gs, H, 20_000);
@@ -78,10 +103,11 @@ pub fn run_film(
     }
     let err = (num / den).sqrt();
     let drift = (v1 - v0).abs() / v0;
-    Ok((
-        err,
-        drift,
-        format!(
+    Ok(FilmRun {
+        error: err,
+        volume_drift: drift,
+        figures,
+        detail: format!(
             "{nz} layers, {} particles, {} steps to t={:.4} s: L2 error {:.3e}, surface speed {:.4e} m/s (exact {:.4e}), max |v_z| {:.2e} m/s, volume drift {:.2e}",
             sim.complex.particles.len(),
             sim.step_index,
@@ -97,13 +123,18 @@ pub fn run_film(
             max_vz,
             drift
         ),
-    ))
+    })
 }
 
 fn case(name: &str, law: ViscosityLaw, quick: bool, mu_slow: f64) -> Vec<CaseResult> {
     let nz = if quick { 8 } else { 16 };
-    match run_film(law, nz, RHO * H * H / mu_slow) {
-        Ok((err, drift, detail)) => vec![
+    match run_film(law, nz, RHO * H * H / mu_slow, None) {
+        Ok(FilmRun {
+            error: err,
+            volume_drift: drift,
+            detail,
+            ..
+        }) => vec![
             CaseResult::new(name, err, TOL, detail),
             CaseResult::new(
                 &format!("{name}/volume"),

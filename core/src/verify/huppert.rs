@@ -11,9 +11,9 @@
 
 use glam::DVec3;
 
+use super::CaseResult;
 use super::common::{self, attr, fit_line, newtonian};
 use super::film::canvas;
-use super::CaseResult;
 use crate::complex::Domain;
 use crate::scene::build;
 
@@ -22,8 +22,27 @@ const MU: f64 = 10.0;
 const G: f64 = 9.81;
 const PREFACTOR: f64 = 0.8939;
 
-/// Runs the case; returns (exponent, prefactor, detail).
-pub fn run_huppert(cells: usize, layers: usize, t_factor: f64) -> Result<(f64, f64, String), String> {
+/// One Huppert run's results.
+#[derive(Clone, Debug)]
+pub struct HuppertRun {
+    /// Fitted exponent of r_N(t) (1/8 expected).
+    pub exponent: f64,
+    /// Fitted prefactor (0.8939 expected).
+    pub prefactor: f64,
+    /// What was measured, in words.
+    pub detail: String,
+    /// Cost.
+    pub figures: super::common::RunFigures,
+}
+
+/// Runs the case on `cells` columns per diameter and `layers` layers, to `t_factor` t0 at
+/// the given CFL number.
+pub fn run_huppert(
+    cells: usize,
+    layers: usize,
+    t_factor: f64,
+    cfl: f64,
+) -> Result<HuppertRun, String> {
     let r0 = 0.02;
     let h0 = 2e-3;
     let v_target = 3.0 * std::f64::consts::PI * r0 * r0 * h0 / 4.0;
@@ -35,12 +54,20 @@ pub fn run_huppert(cells: usize, layers: usize, t_factor: f64) -> Result<(f64, f
     // The similarity profile's rim has zero height; clamp it to 0.3 h0 so rim tets are not
     // slivers (a blunt front, which the fit window starts after).
     let clamp = 0.3;
-    build::add_tet_puddle(&mut c, r0, cells, layers, &profile, clamp * h0, attr(RHO, dx));
+    build::add_tet_puddle(
+        &mut c,
+        r0,
+        cells,
+        layers,
+        &profile,
+        clamp * h0,
+        attr(RHO, dx),
+    );
     let mut m = newtonian(MU, RHO, 0.0);
     m.friction = 1e6;
     let mut s = common::settings(t0 / 50.0);
     s.gravity = DVec3::new(0.0, 0.0, -G);
-    s.cfl = 0.5;
+    s.cfl = cfl;
     s.contact.margin = 1e-6 * dx;
     s.contact.mu_ref = 1e-3;
     s.solver.relative_tolerance = 1e-9;
@@ -51,23 +78,31 @@ pub fn run_huppert(cells: usize, layers: usize, t_factor: f64) -> Result<(f64, f
     let mut rs = Vec::new();
     let mut front = Vec::new();
     let t_end = t_factor * t0;
-    let vol_init: Vec<f64> = (0..sim.complex.tets.len()).map(|t| sim.complex.tet_signed_volume(t)).collect();
+    let vol_init: Vec<f64> = (0..sim.complex.tets.len())
+        .map(|t| sim.complex.tet_signed_volume(t))
+        .collect();
     // Time is counted from the similarity origin: the run starts at t = t0. It stops at
     // t_end, or when the worst tet has lost 80 % of its volume (the fixed topology's limit,
     // before an element inverts).
     sim.time = t0;
     let mut quality = 1.0;
+    let clock = std::time::Instant::now();
     while sim.time < t_end * (1.0 - 1e-12) && quality > 0.2 {
         sim.step(t_end - sim.time).map_err(|e| e.to_string())?;
         let p = &sim.complex.particles;
         let hc = p.x.iter().map(|x| x.z).fold(0.0, f64::max);
         ts.push(sim.time);
         rs.push((4.0 * volume / (3.0 * std::f64::consts::PI * hc)).sqrt());
-        front.push(p.x.iter().map(|x| (x.x * x.x + x.y * x.y).sqrt()).fold(0.0, f64::max));
+        front.push(
+            p.x.iter()
+                .map(|x| (x.x * x.x + x.y * x.y).sqrt())
+                .fold(0.0, f64::max),
+        );
         quality = (0..sim.complex.tets.len())
             .map(|t| sim.complex.tet_signed_volume(t) / vol_init[t])
             .fold(f64::INFINITY, f64::min);
     }
+    let figures = super::common::RunFigures::collect(&sim, clock.elapsed().as_secs_f64());
     let samples = ts.len();
     if samples < 8 || ts[samples - 1] < 1.5 * t0 {
         return Err(format!(
@@ -79,7 +114,11 @@ pub fn run_huppert(cells: usize, layers: usize, t_factor: f64) -> Result<(f64, f
     // Fit over the later half of the window in log time (after the transient from the
     // clamped rim).
     let t_mid = (t0 * ts[samples - 1]).sqrt();
-    let skip = ts.iter().position(|&t| t >= t_mid).unwrap_or(0).min(samples - 4);
+    let skip = ts
+        .iter()
+        .position(|&t| t >= t_mid)
+        .unwrap_or(0)
+        .min(samples - 4);
     let lt: Vec<f64> = ts[skip..].iter().map(|t| t.ln()).collect();
     let lr: Vec<f64> = rs[skip..].iter().map(|r| r.ln()).collect();
     let (exponent, _) = fit_line(&lt, &lr);
@@ -107,14 +146,24 @@ pub fn run_huppert(cells: usize, layers: usize, t_factor: f64) -> Result<(f64, f
         prefactor,
         (v1 - v0).abs() / v0
     );
-    Ok((exponent, prefactor, detail))
+    Ok(HuppertRun {
+        exponent,
+        prefactor,
+        detail,
+        figures,
+    })
 }
 
 /// `huppert`.
 pub fn huppert(quick: bool) -> Vec<CaseResult> {
     let (cells, layers) = if quick { (12, 2) } else { (16, 3) };
-    match run_huppert(cells, layers, 8.0) {
-        Ok((e, c, detail)) => vec![
+    match run_huppert(cells, layers, 8.0, 0.5) {
+        Ok(HuppertRun {
+            exponent: e,
+            prefactor: c,
+            detail,
+            ..
+        }) => vec![
             CaseResult::new("huppert/exponent", (e - 0.125).abs(), 0.01, detail.clone()),
             CaseResult::new(
                 "huppert/prefactor",
