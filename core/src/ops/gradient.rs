@@ -77,6 +77,34 @@ pub enum GradientKind {
     Diffusion,
 }
 
+/// Whether particle `i` lies on a sheet rim: an edge of its incident free triangles that
+/// only one of them contains (in the star of an interior vertex every neighbour is shared by
+/// two triangles). Topological, so a curved interior is never mistaken for a rim.
+fn is_sheet_rim(c: &Complex, inc: &Incidence, i: usize) -> bool {
+    let mut neighbours: Vec<u32> = Vec::with_capacity(2 * inc.tris(i).len());
+    for &f in inc.tris(i) {
+        neighbours.extend(
+            c.tris[f as usize]
+                .iter()
+                .copied()
+                .filter(|&v| v as usize != i),
+        );
+    }
+    neighbours.sort_unstable();
+    let mut k = 0;
+    while k < neighbours.len() {
+        let mut run = 1;
+        while k + run < neighbours.len() && neighbours[k + run] == neighbours[k] {
+            run += 1;
+        }
+        if run == 1 {
+            return true;
+        }
+        k += run;
+    }
+    false
+}
+
 /// Least-squares gradient at a sheet boundary (rim) particle from the barycentre values of
 /// its incident triangles: fit `p ≈ p0 + g·(c_f − x_i)` in the tangent plane, weighted by
 /// triangle area. Returns, per incident triangle (in incidence order), the vector `a_f` with
@@ -191,9 +219,17 @@ impl ParticleGradient {
                 let fu = f as usize;
                 let li = local_index(&c.tris[fu], iu);
                 let a = geo.tri_area[fu];
+                // G uses the element thickness λ̄_f (so D v = W_D ∇·v and a translation has no
+                // divergence where λ varies); G_N the particle's own λ_i of Eq. 4.
+                let lam_g = match kind {
+                    GradientKind::Pressure => {
+                        c.tris[fu].iter().map(|&v| lam[v as usize]).sum::<f64>() / 3.0
+                    }
+                    _ => lam[i],
+                };
                 codim.push((
                     dofs.tri(f),
-                    -lam[i] * a * geo.tri_grad[fu][li],
+                    -lam_g * a * geo.tri_grad[fu][li],
                     lam[i] * a / 3.0,
                 ));
             }
@@ -201,7 +237,18 @@ impl ParticleGradient {
                 let su = s as usize;
                 let li = local_index(&c.segs[su], iu);
                 let l = geo.seg_len[su];
-                let area = 0.25 * PI * lam[i] * lam[i];
+                let area = 0.25
+                    * PI
+                    * match kind {
+                        GradientKind::Pressure => {
+                            c.segs[su]
+                                .iter()
+                                .map(|&v| lam[v as usize].powi(2))
+                                .sum::<f64>()
+                                / 2.0
+                        }
+                        _ => lam[i] * lam[i],
+                    };
                 codim.push((
                     dofs.seg(s),
                     -area * l * geo.seg_grad[su][li],
@@ -212,8 +259,7 @@ impl ParticleGradient {
                 && inc.tets(i).is_empty()
                 && inc.segs(i).is_empty()
                 && codim.len() >= 3
-                && codim.iter().map(|e| e.1).sum::<DVec3>().length()
-                    > 1e-12 * codim.iter().map(|e| e.1.length()).sum::<f64>();
+                && is_sheet_rim(c, inc, i);
             if rim_fit {
                 if let Some(fit) = sheet_boundary_gradient(c, inc, geo, i) {
                     // Volume-weighted: the particle's sheet share λ_i A_i of W_i.

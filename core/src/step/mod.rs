@@ -319,18 +319,12 @@ impl Simulation {
         })
     }
 
-    /// The time step the CFL condition allows now: `cfl · min h / (max |v| + √(h |g|))`,
-    /// capped by `max_dt`. The gravity term bounds the step of a body starting from rest by
-    /// the time it takes to fall about one length scale (Bridson's estimate).
+    /// The time step the CFL condition allows now: `cfl · min h / max |v|`, capped by
+    /// `max_dt` (which also bounds the first step of a body starting from rest).
     pub fn cfl_dt(&self) -> f64 {
         let p = &self.complex.particles;
         let hmin = p.length_scale.iter().copied().fold(f64::INFINITY, f64::min);
-        let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max)
-            + if hmin.is_finite() {
-                (hmin * self.settings.gravity.length()).sqrt()
-            } else {
-                0.0
-            };
+        let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
         if vmax > 0.0 && hmin.is_finite() {
             (self.settings.cfl * hmin / vmax).min(self.settings.max_dt)
         } else {
