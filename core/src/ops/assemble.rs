@@ -58,6 +58,55 @@ impl NormalMatrix {
     }
 }
 
+/// Collects the upper triangle of a symmetric matrix with Dirichlet DOFs eliminated: an
+/// entry in a fixed row or column goes to the right-hand-side coupling list instead, and
+/// each fixed DOF gets an identity row. Entries are kept in the order they are added, so the
+/// assembled matrix is bit-identical from run to run.
+pub struct TripletBuilder {
+    n: usize,
+    fixed: Vec<bool>,
+    trip: Vec<(u32, u32, f64)>,
+    coupling: Vec<(u32, u32, f64)>,
+}
+
+impl TripletBuilder {
+    /// A builder for an `n × n` matrix; `fixed` marks Dirichlet DOFs (none if `None`).
+    pub fn new(n: usize, fixed: Option<&[bool]>) -> Self {
+        TripletBuilder {
+            n,
+            fixed: fixed.map(|f| f.to_vec()).unwrap_or_else(|| vec![false; n]),
+            trip: Vec::new(),
+            coupling: Vec::new(),
+        }
+    }
+
+    /// Adds `v` to `A[a][b]` and, if `a ≠ b`, to `A[b][a]`. Give each unordered pair once.
+    #[inline]
+    pub fn add(&mut self, a: u32, b: u32, v: f64) {
+        match (self.fixed[a as usize], self.fixed[b as usize]) {
+            (false, false) => self.trip.push((a, b, v)),
+            (false, true) => self.coupling.push((a, b, v)),
+            (true, false) => self.coupling.push((b, a, v)),
+            (true, true) => {}
+        }
+    }
+
+    /// Finishes the matrix.
+    pub fn finish(mut self) -> NormalMatrix {
+        for (d, &f) in self.fixed.iter().enumerate() {
+            if f {
+                self.trip.push((d as u32, d as u32, 1.0));
+            }
+        }
+        NormalMatrix {
+            matrix: SymmetricCsr::from_triplets(self.n, self.trip)
+                .expect("DOF indices come from the DofMap and are in range"),
+            fixed_coupling: self.coupling,
+            fixed: self.fixed,
+        }
+    }
+}
+
 /// Assembles `diag(d) + s · Gᵀ M G` over all DOFs, with DOFs marked in `fixed` eliminated
 /// (identity row/column; their couplings kept in `fixed_coupling` for the right-hand side).
 ///
@@ -70,13 +119,10 @@ pub fn assemble_normal_matrix(
     diag: &[f64],
     fixed: Option<&[bool]>,
 ) -> NormalMatrix {
-    let n = g.n_dofs;
-    let fixed: Vec<bool> = fixed.map(|f| f.to_vec()).unwrap_or_else(|| vec![false; n]);
-    let mut trip: Vec<(u32, u32, f64)> = Vec::new();
-    let mut coupling = Vec::new();
+    let mut tb = TripletBuilder::new(g.n_dofs, fixed);
     for (d, &v) in diag.iter().enumerate() {
-        if !fixed[d] && v != 0.0 {
-            trip.push((d as u32, d as u32, v));
+        if v != 0.0 {
+            tb.add(d as u32, d as u32, v);
         }
     }
     for i in 0..g.rows() {
@@ -89,25 +135,9 @@ pub fn assemble_normal_matrix(
         for (ka, (&a, &ga)) in ds.iter().zip(cs).enumerate() {
             let mga = metric.apply(i, ga);
             for (&b, &gb) in ds[ka..].iter().zip(&cs[ka..]) {
-                let v = scale * mga.dot(gb);
-                match (fixed[a as usize], fixed[b as usize]) {
-                    (false, false) => trip.push((a, b, v)),
-                    (false, true) => coupling.push((a, b, v)),
-                    (true, false) => coupling.push((b, a, v)),
-                    (true, true) => {}
-                }
+                tb.add(a, b, scale * mga.dot(gb));
             }
         }
     }
-    for (d, &f) in fixed.iter().enumerate() {
-        if f {
-            trip.push((d as u32, d as u32, 1.0));
-        }
-    }
-    NormalMatrix {
-        matrix: SymmetricCsr::from_triplets(n, trip)
-            .expect("DOF indices come from the DofMap and are in range"),
-        fixed_coupling: coupling,
-        fixed,
-    }
+    tb.finish()
 }

@@ -6,10 +6,12 @@
 pub mod assemble;
 pub mod gradient;
 pub mod transfer;
+pub mod viscous_stress;
 
 pub use assemble::{ParticleMetric, assemble_normal_matrix};
 pub use gradient::ParticleGradient;
 pub use transfer::Transfer;
+pub use viscous_stress::assemble_viscosity_system;
 
 #[cfg(test)]
 mod tests;

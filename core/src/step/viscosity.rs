@@ -1,7 +1,9 @@
 //! Viscosity: the rheology update (paper §3, Eqs. 2–3) and the semi-implicit viscous step of
 //! paper §5 (Rasmussen et al. 2004 split): explicit `∇·(μ∇uᵀ)`, then Eq. 6,
-//! `(W + Δt/ρ Gᵀ Ŵ⁻¹ G) u** = W u*` with `Ŵ⁻¹ = diag(μ_n/W_n)`, one solve per component
-//! on one matrix, on the zero-flux gradient G_N and DOF volumes W_D (BRIEF §5.3).
+//! `(W + Δt/ρ Gᵀ Ŵ⁻¹ G) u** = W u*` with `Ŵ⁻¹ = diag(μ_n/W_n)` on the zero-flux gradient
+//! G_N and DOF volumes W_D (BRIEF §5.3) for sheets and filaments; in tets the whole
+//! symmetric stress is implicit instead (`ops::viscous_stress`), and the three components
+//! are solved together.
 
 use glam::DVec3;
 
@@ -9,7 +11,7 @@ use super::kinematics::{shear_rates, velocity_gradients};
 use super::solver::Solver;
 use super::{ContactState, Frame, Simulation, StepError};
 use crate::complex::DofKind;
-use crate::ops::{ParticleMetric, assemble_normal_matrix};
+use crate::ops::assemble_viscosity_system;
 
 /// Per-component warm starts of the implicit viscosity solve.
 #[derive(Clone, Debug, Default)]
@@ -132,33 +134,53 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
         }
     }
 
-    // Implicit part: (W_D + Δt Gᵀ diag(μ/(ρW)) G) u** = W_D u*.
+    // Implicit part (see `ops::viscous_stress`): the full symmetric stress in tets, Eq. 6's
+    // component-wise operator on sheets and filaments, one coupled solve on 3 × DOFs.
     let metric = frame.diffusion_metric(&sim.complex, &sim.viscosity, Some(&sim.tet_viscosity));
+    let np = sim.complex.particles.len();
+    let codim_metric: Vec<f64> = metric[..np].iter().map(|m| dt * m).collect();
+    let tet_coef: Vec<f64> = sim
+        .complex
+        .tets
+        .iter()
+        .enumerate()
+        .map(|(t, tet)| {
+            let rho = tet.iter().map(|&v| p.density[v as usize]).sum::<f64>() / 4.0;
+            dt * sim.tet_viscosity[t] / rho
+        })
+        .collect();
     let (fixed, fixed_val) = fixed_dofs(sim);
-    let nm = assemble_normal_matrix(
+    let nm = assemble_viscosity_system(
+        &sim.complex,
+        &frame.geometry,
+        &sim.topology.dofs,
         &frame.diffusion,
-        ParticleMetric::Scalar(&metric),
-        dt,
         wd,
-        Some(&fixed),
+        &tet_coef,
+        &codim_metric,
+        &fixed,
     );
+    let mut rhs: Vec<f64> = (0..3 * n_dofs)
+        .map(|r| wd[r / 3] * u_star[r % 3][r / 3])
+        .collect();
+    let xf: Vec<f64> = (0..3 * n_dofs).map(|r| fixed_val[r / 3][r % 3]).collect();
+    nm.eliminate_rhs(&mut rhs, &xf);
+    let mut x: Vec<f64> = (0..3 * n_dofs)
+        .map(|r| {
+            let (d, k) = (r / 3, r % 3);
+            if sim.warm.velocity[k].len() == n_dofs {
+                sim.warm.velocity[k][d]
+            } else {
+                u_star[k][d]
+            }
+        })
+        .collect();
     let mut solver = Solver::new(sim, &nm.matrix, "viscosity", 0.0)?;
-    let mut u_new = u_star.clone();
-    for k in 0..3 {
-        let mut rhs: Vec<f64> = (0..n_dofs).map(|d| wd[d] * u_star[k][d]).collect();
-        let xf: Vec<f64> = fixed_val.iter().map(|v| v[k]).collect();
-        nm.eliminate_rhs(&mut rhs, &xf);
-        let mut x = if sim.warm.velocity[k].len() == n_dofs {
-            sim.warm.velocity[k].clone()
-        } else {
-            u_star[k].clone()
-        };
-        let report = solver.solve(&rhs, &mut x)?;
-        sim.solve_stats
-            .record("viscosity", &report, solver.preconditioner_cost());
-        u_new[k] = x;
-    }
+    let report = solver.solve(&rhs, &mut x)?;
+    let cost = solver.preconditioner_cost();
     solver.finish(sim);
+    sim.solve_stats.record("viscosity", &report, cost);
+    let u_new: [Vec<f64>; 3] = [0, 1, 2].map(|k| (0..n_dofs).map(|d| x[3 * d + k]).collect());
 
     let flip = sim.settings.flip;
     let pm = &mut sim.complex.particles;

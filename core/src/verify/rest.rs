@@ -46,7 +46,8 @@ fn layer(mu: f64) -> Simulation {
 /// `rest`: (a) a periodic layer resting on the canvas under gravity stays at rest
 /// (max speed ≤ 1e-9 m/s after 100 steps in which gravity alone would add ~1 m/s);
 /// (b) a ball translating rigidly in free space keeps its velocity (relative change ≤ 1e-9):
-/// viscosity, which sees only gradients, must not touch it.
+/// viscosity, which sees only gradients, must not touch it; (c) a ball spinning rigidly keeps
+/// its kinetic energy up to the O((ω Δt)²)-per-step error of straight-line advection.
 pub fn rest(quick: bool) -> Vec<CaseResult> {
     let steps = if quick { 30 } else { 100 };
     let mut out = Vec::new();
@@ -103,6 +104,41 @@ pub fn rest(quick: bool) -> Vec<CaseResult> {
             ));
         }
         Err(m) => out.push(CaseResult::failed("rest/translation", 1e-9, m)),
+    }
+    // (c) A ball spinning rigidly in free space keeps its kinetic energy: the implicit
+    // stress annihilates rigid motions, so only the advection and projection errors of
+    // O((ω Δt)²) per step remain.
+    let mut c = common::complex(Domain::OPEN);
+    build::add_tet_ball(&mut c, DVec3::ZERO, 0.01, 8, attr(RHO, 0.0025));
+    let omega = DVec3::new(0.0, 0.0, 10.0);
+    for (v, x) in c.particles.v.iter_mut().zip(&c.particles.x) {
+        *v = omega.cross(*x);
+    }
+    let mut sim = common::simulation(
+        c,
+        newtonian(100.0, RHO, 0.0),
+        vec![],
+        common::settings(1e-3),
+    );
+    let ke0 = sim.complex.particles.kinetic_energy();
+    match run(&mut sim, steps, 1e-3) {
+        Ok(()) => {
+            let ke1 = sim.complex.particles.kinetic_energy();
+            let loss = (ke0 - ke1).abs() / ke0;
+            // Straight-line advection and the projection cost O((ω Δt)²) per step; viscous
+            // damping of the rotation would cost μΔt/(ρR²) = 1 per step here.
+            let bound = steps as f64 * (omega.length() * 1e-3).powi(2);
+            out.push(CaseResult::new(
+                "rest/rotation",
+                loss,
+                bound,
+                format!(
+                    "tet ball spinning at ω = {} rad/s (ω Δt = 0.01), μ = 100 Pa·s, {steps} steps: relative kinetic energy change {loss:.3e}",
+                    omega.length()
+                ),
+            ));
+        }
+        Err(m) => out.push(CaseResult::failed("rest/rotation", 1e-2, m)),
     }
     out
 }
