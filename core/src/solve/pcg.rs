@@ -45,38 +45,6 @@ impl<'a> PcgSolver<'a> {
         })
     }
 
-    /// Like [`PcgSolver::new`], but builds the preconditioner from another SPD matrix `p`
-    /// of the same size: for an operator whose own sparsity or near-null modes make a poor
-    /// preconditioner (the P1–P1 pressure operator), a spectrally close, sparser matrix
-    /// (the P1 stiffness) preconditions it better.
-    ///
-    /// # Errors
-    /// As [`PcgSolver::new`], plus [`SolveError::DimensionMismatch`] if `p` has another size.
-    pub fn with_preconditioner_from(
-        a: &'a SymmetricCsr,
-        p: &SymmetricCsr,
-        settings: SolveSettings,
-    ) -> Result<Self, SolveError> {
-        if p.n() != a.n() {
-            return Err(SolveError::DimensionMismatch {
-                expected: a.n(),
-                found: p.n(),
-            });
-        }
-        if !all_finite(a.values()) || !all_finite(p.values()) {
-            return Err(SolveError::NonFinite {
-                what: "matrix values",
-                iteration: 0,
-            });
-        }
-        let precond = Preconditioner::build(settings.preconditioner, p)?;
-        Ok(Self {
-            a,
-            settings,
-            precond,
-        })
-    }
-
     /// The matrix this solver is bound to.
     pub fn matrix(&self) -> &SymmetricCsr {
         self.a
