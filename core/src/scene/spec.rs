@@ -7,7 +7,7 @@ use serde::Deserialize;
 
 use super::build::{self, ShapeAttributes};
 use crate::complex::{Complex, Domain};
-use crate::contact::{BasePose, ContactSettings, Path as SolidPath, Solid, SolidShape};
+use crate::contact::{AxisAngle, BasePose, ContactSettings, Path as SolidPath, Solid, SolidShape};
 use crate::rheology::{self, Material, ViscosityLaw};
 use crate::solve::{PreconditionerKind, SolveSettings};
 use crate::step::{Settings, Simulation, SolverPath};
@@ -231,8 +231,16 @@ pub struct SolidSpec {
     /// Position of the solid's frame at t = 0.
     #[serde(default)]
     pub position: [f64; 3],
-    /// Constant velocity (m/s) of a linear path.
+    /// Orientation of the solid's frame at t = 0: `rotation = { axis = [0, 0, 1], angle = 0.3 }`
+    /// (radians, right-handed).
+    pub rotation: Option<AxisAngle>,
+    /// Constant velocity (m/s) of a linear path (shorthand for `path = { linear = ... }`).
     pub velocity: Option<[f64; 3]>,
+    /// A prescribed path: `"static"`, `{ linear = { velocity = [..] } }`,
+    /// `{ rotating = { axis = [..], angular_velocity = .., center = [..] } }` (rad/s), or
+    /// `{ keyframes = [[t, [x, y, z]], ...] }` (piecewise-linear translation, times
+    /// increasing).
+    pub path: Option<SolidPath>,
     /// Multiplies the material friction.
     #[serde(default = "d_one")]
     pub friction_scale: f64,
@@ -754,12 +762,23 @@ impl Scene {
                     );
                 }
             };
-            let path = match s.velocity {
-                Some(v) => SolidPath::Linear { velocity: v3(v) },
-                None => SolidPath::Static,
+            let path = match (s.velocity, &s.path) {
+                (Some(_), Some(_)) => {
+                    return Err(self.invalid(
+                        format!("{key}.velocity"),
+                        "give either `velocity` or `path`, not both",
+                    ));
+                }
+                (Some(v), None) => SolidPath::Linear { velocity: v3(v) },
+                (None, Some(p)) => p.clone(),
+                (None, None) => SolidPath::Static,
+            };
+            let pose = BasePose {
+                translation: v3(s.position),
+                rotation: s.rotation,
             };
             let solid = Solid::new(s.name.clone(), shape)
-                .with_pose(BasePose::from_translation(v3(s.position)))
+                .with_pose(pose)
                 .with_path(path)
                 .with_friction_scale(s.friction_scale);
             solid
