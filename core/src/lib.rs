@@ -14,6 +14,10 @@
 //! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`verify`]
 //! (closed-form verification cases).
 
+// `!(x > 0.0)` is how this crate rejects NaN along with non-positive values; index loops
+// over several parallel attribute arrays read more plainly than zipped iterators.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 pub mod complex;
 pub mod contact;
 pub mod ops;

@@ -54,7 +54,7 @@ pub fn shear_rates(
                     g2 += 4.0 * tr * tr;
                 }
                 2 => {
-                    let t = particle_tangent(c, inc, geo, i);
+                    let t = particle_tangent(inc, geo, i);
                     let e = t.dot(j * t);
                     g2 += 2.0 * e * e;
                 }
@@ -70,13 +70,12 @@ fn frob2(m: &DMat3) -> f64 {
 }
 
 /// The mean (sign-aligned) tangent of a filament particle's segments.
-pub fn particle_tangent(c: &Complex, inc: &Incidence, geo: &ElementGeometry, i: usize) -> DVec3 {
+pub fn particle_tangent(inc: &Incidence, geo: &ElementGeometry, i: usize) -> DVec3 {
     let segs = inc.segs(i);
     let Some(&first) = segs.first() else {
         return DVec3::ZERO;
     };
     let t0 = geo.seg_tangent[first as usize];
-    let _ = c;
     segs.iter()
         .map(|&s| {
             let t = geo.seg_tangent[s as usize];
