@@ -20,6 +20,29 @@ use glam::DVec3;
 use serde::Serialize;
 
 const CFLS: [f64; 4] = [1.0, 2.0, 5.0, 10.0];
+/// Repetitions of every timed measurement; tables report the median.
+const REPEATS: usize = 3;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Runs `f` REPEATS times (the simulation is deterministic, so only the wall time differs)
+/// and returns the last result with its median wall time.
+fn repeated<T>(
+    f: impl Fn() -> Result<T, String>,
+    seconds: impl Fn(&T) -> f64,
+) -> Result<(T, f64), String> {
+    let mut times = Vec::new();
+    let mut last = None;
+    for _ in 0..REPEATS {
+        let r = f()?;
+        times.push(seconds(&r));
+        last = Some(r);
+    }
+    Ok((last.expect("REPEATS > 0"), median(times)))
+}
 
 #[derive(Serialize)]
 struct WorkPrecisionRow {
@@ -84,14 +107,19 @@ fn work_precision(quick: bool, out: &mut Vec<WorkPrecisionRow>) {
     let film_nz: &[usize] = if quick { &[4, 8, 16] } else { &[4, 8, 16, 32] };
     for &nz in film_nz {
         for cfl in CFLS {
-            let r = film::run_film(
-                ViscosityLaw::Newtonian { mu: 20.0 },
-                nz,
-                1000.0 * 1e-4 / 20.0,
-                Some(cfl),
+            let r = repeated(
+                || {
+                    film::run_film(
+                        ViscosityLaw::Newtonian { mu: 20.0 },
+                        nz,
+                        1000.0 * 1e-4 / 20.0,
+                        Some(cfl),
+                    )
+                },
+                |r| r.figures.seconds,
             );
             out.push(match r {
-                Ok(r) => WorkPrecisionRow {
+                Ok((r, seconds)) => WorkPrecisionRow {
                     case: "film-newtonian",
                     resolution: format!("{nz} layers"),
                     cfl,
@@ -100,7 +128,7 @@ fn work_precision(quick: bool, out: &mut Vec<WorkPrecisionRow>) {
                     steps: r.figures.steps,
                     iterations: r.figures.iterations,
                     matvec_equivalents: r.figures.matvec_equivalents,
-                    seconds: r.figures.seconds,
+                    seconds,
                 },
                 Err(e) => failed("film-newtonian", format!("{nz} layers"), cfl, e),
             });
@@ -113,9 +141,12 @@ fn work_precision(quick: bool, out: &mut Vec<WorkPrecisionRow>) {
     };
     for &(cells, layers) in hup {
         for cfl in CFLS {
-            let r = huppert::run_huppert(cells, layers, 8.0, cfl);
+            let r = repeated(
+                || huppert::run_huppert(cells, layers, 8.0, cfl),
+                |r| r.figures.seconds,
+            );
             out.push(match r {
-                Ok(r) => WorkPrecisionRow {
+                Ok((r, seconds)) => WorkPrecisionRow {
                     case: "huppert",
                     resolution: format!("{cells} cells × {layers} layers"),
                     cfl,
@@ -124,7 +155,7 @@ fn work_precision(quick: bool, out: &mut Vec<WorkPrecisionRow>) {
                     steps: r.figures.steps,
                     iterations: r.figures.iterations,
                     matvec_equivalents: r.figures.matvec_equivalents,
-                    seconds: r.figures.seconds,
+                    seconds,
                 },
                 Err(e) => failed(
                     "huppert",
@@ -212,19 +243,37 @@ fn solvers(quick: bool, out: &mut Vec<SolverRow>, stages: &mut Vec<StageRow>) ->
             sim.complex.particles.len(),
             sim.complex.tets.len()
         );
-        // First step warms the caches (warm starts, symbolic factorization); the second is
-        // measured.
+        // The first step warms the caches (warm starts, symbolic factorization); the next
+        // REPEATS steps are measured (the direct path, minutes per step at full size, once).
         sim.step(1e-3)?;
-        sim.stage_times = Default::default();
-        sim.solve_stats = Default::default();
-        sim.step(1e-3)?;
-        for stage in ["pressure", "viscosity"] {
-            let recs: Vec<_> = sim
-                .solve_stats
-                .solves
+        let repeats = if path == SolverPath::Direct {
+            1
+        } else {
+            REPEATS
+        };
+        let mut per_stage: Vec<(&'static str, Vec<f64>)> = Vec::new();
+        let mut records = Vec::new();
+        for _ in 0..repeats {
+            sim.stage_times = Default::default();
+            sim.solve_stats = Default::default();
+            sim.step(1e-3)?;
+            for (stage, secs) in &sim.stage_times.entries {
+                match per_stage.iter_mut().find(|e| e.0 == *stage) {
+                    Some(e) => e.1.push(*secs),
+                    None => per_stage.push((stage, vec![*secs])),
+                }
+            }
+            records.extend(sim.solve_stats.solves.iter().copied());
+        }
+        let stage_median = |stage: &str| {
+            per_stage
                 .iter()
-                .filter(|r| r.stage == stage)
-                .collect();
+                .find(|e| e.0 == stage)
+                .map(|e| median(e.1.clone()))
+                .unwrap_or(0.0)
+        };
+        for stage in ["pressure", "viscosity"] {
+            let recs: Vec<_> = records.iter().filter(|r| r.stage == stage).collect();
             let n = recs.len().max(1) as f64;
             out.push(SolverRow {
                 path: name.clone(),
@@ -238,15 +287,13 @@ fn solvers(quick: bool, out: &mut Vec<SolverRow>, stages: &mut Vec<StageRow>) ->
                     .sum::<f64>()
                     / n,
                 relative_residual: recs.iter().map(|r| r.relative_residual).fold(0.0, f64::max),
-                stage_seconds: sim
-                    .stage_times
-                    .entries
-                    .iter()
-                    .find(|e| e.0 == stage)
-                    .map(|e| e.1)
-                    .unwrap_or(0.0),
+                stage_seconds: stage_median(stage),
             });
         }
+        sim.stage_times.entries = per_stage
+            .iter()
+            .map(|(k, v)| (*k, median(v.clone())))
+            .collect();
         if path == SolverPath::Iterative && pre == PreconditionerKind::IncompleteCholesky {
             push_stages(
                 &format!(
@@ -321,7 +368,10 @@ pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
         println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(ExitCode::SUCCESS);
     }
-    println!("machine: {}\n", report.machine);
+    println!(
+        "machine: {}; wall times are medians of {REPEATS} runs\n",
+        report.machine
+    );
     if !report.work_precision.is_empty() {
         println!("## Work–precision\n");
         println!(
