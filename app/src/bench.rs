@@ -142,7 +142,7 @@ fn work_precision(quick: bool, out: &mut Vec<WorkPrecisionRow>) {
     for &(cells, layers) in hup {
         for cfl in CFLS {
             let r = repeated(
-                || huppert::run_huppert(cells, layers, 8.0, cfl),
+                || huppert::run_huppert(cells, layers, 8.0, Some(cfl)),
                 |r| r.figures.seconds,
             );
             out.push(match r {
@@ -398,7 +398,7 @@ pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
     }
     if !report.solvers.is_empty() {
         println!(
-            "## Solvers (second step of a swirling tet blob, relative residual 1e-6, warm-started)\n"
+            "## Solvers (swirling tet blob: median of {REPEATS} warm-started steps after a warm-up step, the direct path one step; relative residual 1e-6)\n"
         );
         println!(
             "| path | particles | stage | solves | iterations/solve | matvec eq./solve | max residual | stage seconds |"

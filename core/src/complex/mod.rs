@@ -166,6 +166,30 @@ impl Complex {
             .delta(self.particles.x[a as usize], self.particles.x[b as usize])
     }
 
+    /// The shortest edge of any element (tets, triangles, segments), or `None` without
+    /// elements. The CFL condition uses it: an anisotropic element is as fragile as its
+    /// shortest side.
+    pub fn min_edge_length(&self) -> Option<f64> {
+        let mut m = f64::INFINITY;
+        let mut edge = |a: u32, b: u32| m = m.min(self.edge(a, b).length_squared());
+        for t in &self.tets {
+            for i in 0..4 {
+                for j in i + 1..4 {
+                    edge(t[i], t[j]);
+                }
+            }
+        }
+        for f in &self.tris {
+            edge(f[0], f[1]);
+            edge(f[1], f[2]);
+            edge(f[2], f[0]);
+        }
+        for s in &self.segs {
+            edge(s[0], s[1]);
+        }
+        m.is_finite().then(|| m.sqrt())
+    }
+
     /// Signed volume of tet `t` (positive for the orientation the complex was built with).
     pub fn tet_signed_volume(&self, t: usize) -> f64 {
         let [a, b, c, d] = self.tets[t];

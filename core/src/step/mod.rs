@@ -319,11 +319,15 @@ impl Simulation {
         })
     }
 
-    /// The time step the CFL condition allows now: `cfl · min h / max |v|`, capped by
-    /// `max_dt` (which also bounds the first step of a body starting from rest).
+    /// The time step the CFL condition allows now: `cfl · h / max |v|` with h the shortest
+    /// element edge (the smallest meshing length scale when there are only droplets),
+    /// capped by `max_dt` (which also bounds the first step of a body starting from rest).
     pub fn cfl_dt(&self) -> f64 {
         let p = &self.complex.particles;
-        let hmin = p.length_scale.iter().copied().fold(f64::INFINITY, f64::min);
+        let hmin = self
+            .complex
+            .min_edge_length()
+            .unwrap_or_else(|| p.length_scale.iter().copied().fold(f64::INFINITY, f64::min));
         let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
         if vmax > 0.0 && hmin.is_finite() {
             (self.settings.cfl * hmin / vmax).min(self.settings.max_dt)

@@ -46,7 +46,7 @@ pub struct FilmRun {
 
 /// Runs a film with the given law from rest to 8 viscous times `ρh²/μ`. With `cfl = None`
 /// the step is a tenth of the viscous time; with `Some(c)` it is the CFL step
-/// `c · h / max|v|`, capped at the viscous time (the first step, from rest, takes the cap).
+/// `c · h / max|v|` (the first step, from rest, a tenth of the viscous time).
 pub fn run_film(
     law: ViscosityLaw,
     nz: usize,
@@ -73,7 +73,7 @@ pub fn run_film(
     let mut s = match cfl {
         None => common::settings(viscous_time / 10.0),
         Some(c) => {
-            let mut s = common::settings(viscous_time);
+            let mut s = common::settings(8.0 * viscous_time);
             s.cfl = c;
             s
         }
@@ -85,9 +85,18 @@ pub fn run_film(
     let v0 = sim.volume().map_err(|e| e.to_string())?;
     let t_end = 8.0 * viscous_time;
     let clock = std::time::Instant::now();
+    // With a CFL number the first step, from rest, is a tenth of the viscous time; after
+    // that the CFL condition alone sets Δt.
+    let mut first = cfl.is_some();
     while sim.time < t_end * (1.0 - 1e-12) {
         let left = t_end - sim.time;
-        sim.step(left).map_err(|e| e.to_string())?;
+        let limit = if first {
+            left.min(viscous_time / 10.0)
+        } else {
+            left
+        };
+        first = false;
+        sim.step(limit).map_err(|e| e.to_string())?;
     }
     let figures = super::common::RunFigures::collect(&sim, clock.elapsed().as_secs_f64());
     let v1 = sim.volume().map_err(|e| e.to_string())?;

@@ -35,13 +35,14 @@ pub struct HuppertRun {
     pub figures: super::common::RunFigures,
 }
 
-/// Runs the case on `cells` columns per diameter and `layers` layers, to `t_factor` t0 at
-/// the given CFL number.
+/// Runs the case on `cells` columns per diameter and `layers` layers, to `t_factor` t0.
+/// With `cfl = None` Δt is t0/50 (the verification setting); with `Some(c)` the first step,
+/// from rest, is t0/50 and the CFL condition `c · h / max|v|` alone sets the rest.
 pub fn run_huppert(
     cells: usize,
     layers: usize,
     t_factor: f64,
-    cfl: f64,
+    cfl: Option<f64>,
 ) -> Result<HuppertRun, String> {
     let r0 = 0.02;
     let h0 = 2e-3;
@@ -65,9 +66,12 @@ pub fn run_huppert(
     );
     let mut m = newtonian(MU, RHO, 0.0);
     m.friction = 1e6;
-    let mut s = common::settings(t0 / 50.0);
+    let mut s = common::settings(match cfl {
+        None => t0 / 50.0,
+        Some(_) => t_factor * t0,
+    });
     s.gravity = DVec3::new(0.0, 0.0, -G);
-    s.cfl = cfl;
+    s.cfl = cfl.unwrap_or(0.5);
     s.contact.margin = 1e-6 * dx;
     s.contact.mu_ref = 1e-3;
     s.solver.relative_tolerance = 1e-9;
@@ -87,8 +91,15 @@ pub fn run_huppert(
     sim.time = t0;
     let mut quality = 1.0;
     let clock = std::time::Instant::now();
+    let mut first = true;
     while sim.time < t_end * (1.0 - 1e-12) && quality > 0.2 {
-        sim.step(t_end - sim.time).map_err(|e| e.to_string())?;
+        let limit = if first {
+            (t_end - sim.time).min(t0 / 50.0)
+        } else {
+            t_end - sim.time
+        };
+        first = false;
+        sim.step(limit).map_err(|e| e.to_string())?;
         let p = &sim.complex.particles;
         let hc = p.x.iter().map(|x| x.z).fold(0.0, f64::max);
         ts.push(sim.time);
@@ -157,7 +168,7 @@ pub fn run_huppert(
 /// `huppert`.
 pub fn huppert(quick: bool) -> Vec<CaseResult> {
     let (cells, layers) = if quick { (12, 2) } else { (16, 3) };
-    match run_huppert(cells, layers, 8.0, 0.5) {
+    match run_huppert(cells, layers, 8.0, None) {
         Ok(HuppertRun {
             exponent: e,
             prefactor: c,
