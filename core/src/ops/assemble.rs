@@ -4,7 +4,7 @@
 use glam::{DMat3, DVec3};
 
 use super::ParticleGradient;
-use crate::solve::SymmetricCsr;
+use crate::solve::{SolveError, SymmetricCsr};
 
 /// The per-particle metric M between gradient vectors.
 #[derive(Clone, Copy, Debug)]
@@ -91,19 +91,19 @@ impl TripletBuilder {
         }
     }
 
-    /// Finishes the matrix.
-    pub fn finish(mut self) -> NormalMatrix {
+    /// Finishes the matrix. A non-finite entry (a NaN viscosity, say) is an error for the
+    /// caller to report with its step and stage.
+    pub fn finish(mut self) -> Result<NormalMatrix, SolveError> {
         for (d, &f) in self.fixed.iter().enumerate() {
             if f {
                 self.trip.push((d as u32, d as u32, 1.0));
             }
         }
-        NormalMatrix {
-            matrix: SymmetricCsr::from_triplets(self.n, self.trip)
-                .expect("DOF indices come from the DofMap and are in range"),
+        Ok(NormalMatrix {
+            matrix: SymmetricCsr::from_triplets(self.n, self.trip)?,
             fixed_coupling: self.coupling,
             fixed: self.fixed,
-        }
+        })
     }
 }
 
@@ -118,7 +118,7 @@ pub fn assemble_normal_matrix(
     scale: f64,
     diag: &[f64],
     fixed: Option<&[bool]>,
-) -> NormalMatrix {
+) -> Result<NormalMatrix, SolveError> {
     let mut tb = TripletBuilder::new(g.n_dofs, fixed);
     for (d, &v) in diag.iter().enumerate() {
         if v != 0.0 {

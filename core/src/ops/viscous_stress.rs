@@ -13,6 +13,7 @@ use super::ParticleGradient;
 use super::assemble::{NormalMatrix, TripletBuilder};
 use crate::complex::volumes::ElementGeometry;
 use crate::complex::{Complex, DofMap};
+use crate::solve::SolveError;
 
 /// Assembles `W_D ⊗ I₃ + Σ_t c_t K_t + Σ_i s_i G_N,iᵀ G_N,i ⊗ I₃` on `3 · dofs.len`
 /// unknowns, with DOFs flagged in `fixed` Dirichlet in all three components.
@@ -30,7 +31,7 @@ pub fn assemble_viscosity_system(
     tet_coef: &[f64],
     codim_metric: &[f64],
     fixed: &[bool],
-) -> NormalMatrix {
+) -> Result<NormalMatrix, SolveError> {
     let n = dofs.len;
     let fixed3: Vec<bool> = (0..3 * n).map(|i| fixed[i / 3]).collect();
     let mut tb = TripletBuilder::new(3 * n, Some(&fixed3));

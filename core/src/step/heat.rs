@@ -28,7 +28,8 @@ pub fn solve_heat(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(), St
         dt,
         wd,
         None,
-    );
+    )
+    .map_err(|cause| sim.assembly_error("heat", cause))?;
     let rhs: Vec<f64> = (0..n).map(|d| wd[d] * t_old[d]).collect();
     let mut t_new = t_old.clone();
     let mut solver = Solver::new(sim, &nm.matrix, "heat", 0.0)?;

@@ -441,6 +441,16 @@ impl Simulation {
         }
     }
 
+    /// The error for a system that could not be assembled (a non-finite coefficient).
+    fn assembly_error(&self, stage: &'static str, cause: SolveError) -> StepError {
+        StepError::Solve {
+            step: self.step_index,
+            time: self.time,
+            stage,
+            cause,
+        }
+    }
+
     fn check_finite(&self, stage: &'static str) -> Result<(), StepError> {
         let p = &self.complex.particles;
         for i in 0..p.len() {

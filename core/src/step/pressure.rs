@@ -118,7 +118,8 @@ pub fn project_with_target(
         1.0,
         &diag,
         Some(&fixed),
-    );
+    )
+    .map_err(|cause| sim.assembly_error("pressure", cause))?;
     // A DOF all of whose particles are stuck has an empty row: pin it as well.
     let a_diag = nm.matrix.diagonal();
     let pinned: Vec<usize> = (0..n)
@@ -137,6 +138,7 @@ pub fn project_with_target(
             &diag,
             Some(&fixed),
         )
+        .map_err(|cause| sim.assembly_error("pressure", cause))?
     };
 
     let mut rhs = g.apply_transpose(&sim.complex.particles.v);

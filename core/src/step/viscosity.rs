@@ -159,7 +159,8 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
         &tet_coef,
         &codim_metric,
         &fixed,
-    );
+    )
+    .map_err(|cause| sim.assembly_error("viscosity", cause))?;
     let mut rhs: Vec<f64> = (0..3 * n_dofs)
         .map(|r| wd[r / 3] * u_star[r % 3][r / 3])
         .collect();

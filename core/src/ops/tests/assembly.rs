@@ -124,11 +124,13 @@ pub(super) fn assembled_matrices_are_exactly_symmetric_and_correct() {
     let zero = vec![0.0; m.dofs.len];
     let cases = [
         (
-            assemble_normal_matrix(&gp, ParticleMetric::Tensor(&tensors), 1.0, &zero, None),
+            assemble_normal_matrix(&gp, ParticleMetric::Tensor(&tensors), 1.0, &zero, None)
+                .unwrap(),
             dense_normal(&gp, &|i, g| tensors[i] * g, 1.0, &zero),
         ),
         (
-            assemble_normal_matrix(&gd, ParticleMetric::Scalar(&scalars), 0.3, &m.cv.dof, None),
+            assemble_normal_matrix(&gd, ParticleMetric::Scalar(&scalars), 0.3, &m.cv.dof, None)
+                .unwrap(),
             dense_normal(&gd, &|i, g| scalars[i] * g, 0.3, &m.cv.dof),
         ),
     ];
@@ -216,7 +218,8 @@ pub(super) fn dirichlet_elimination_matches_full_system_with_fixed_rows_replaced
         s,
         &m.cv.dof,
         Some(&fixed),
-    );
+    )
+    .unwrap();
     let mut rhs = b.clone();
     nm.eliminate_rhs(&mut rhs, &xf);
     let mut direct = DirectSolver::new();
@@ -224,7 +227,8 @@ pub(super) fn dirichlet_elimination_matches_full_system_with_fixed_rows_replaced
     let mut x = vec![0.0; n];
     direct.solve(&rhs, &mut x).unwrap();
     // Reference: the full matrix with the fixed rows replaced by identity rows.
-    let full = assemble_normal_matrix(&g, ParticleMetric::Scalar(&metric), s, &m.cv.dof, None);
+    let full =
+        assemble_normal_matrix(&g, ParticleMetric::Scalar(&metric), s, &m.cv.dof, None).unwrap();
     let mut dense: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|j| full.matrix.get(i, j)).collect())
         .collect();
