@@ -283,6 +283,20 @@ fn drain(mut r: impl Read + Send + 'static) -> std::thread::JoinHandle<String> {
     })
 }
 
+/// `furrow simulate SCENE --out OUT`, run in the temp dir, with no extra environment.
+pub fn simulate(tmp: &TempDir, scene: &Path, out: &Path) -> Run {
+    furrow_in(
+        tmp.path(),
+        &[
+            OsStr::new("simulate"),
+            scene.as_os_str(),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ],
+        &[],
+    )
+}
+
 /// Runs `furrow args...` in `cwd` with extra environment variables, failing the test if it
 /// runs longer than [`RUN_TIMEOUT`].
 pub fn furrow_in<S: AsRef<OsStr>>(cwd: &Path, args: &[S], envs: &[(&str, &str)]) -> Run {

@@ -1,7 +1,7 @@
 //! `docs/scene-format.md` against the binary: its example scenes run, its rejected example is
 //! rejected, and it documents every key and preset the parser knows.
 
-use furrow_tests::{TempDir, dir_entries, furrow_in, read_stats, workspace_root};
+use furrow_tests::{TempDir, dir_entries, furrow_in, read_stats, simulate, workspace_root};
 
 fn doc() -> String {
     let p = workspace_root().join("docs").join("scene-format.md");
@@ -83,16 +83,7 @@ fn rejected_example_is_rejected() {
     let tmp = TempDir::new("rejected_example_is_rejected");
     let scene = tmp.write("scene.toml", &text);
     let out = tmp.join("out");
-    let run = furrow_in(
-        tmp.path(),
-        &[
-            "simulate",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        &[],
-    );
+    let run = simulate(&tmp, &scene, &out);
     run.assert_failure();
     run.assert_stderr_contains(&["materials[0]", "negative viscosity above shear rate 0.017"]);
     assert!(dir_entries(&out).is_empty());

@@ -1,7 +1,7 @@
 //! Bad input to `furrow simulate`: each case exits non-zero, names the file and the offending
 //! key or line on stderr, and writes nothing into `--out` (nor anywhere else).
 
-use furrow_tests::{TempDir, dir_entries, furrow_in};
+use furrow_tests::{TempDir, dir_entries, furrow_in, simulate};
 
 /// A valid scene, the base that each case breaks in one place.
 const GOOD: &str = r#"[simulation]
@@ -30,16 +30,7 @@ fn rejects(test: &str, text: &str, needles: &[&str]) -> String {
     let tmp = TempDir::new(test);
     let scene = tmp.write("scene.toml", text);
     let out = tmp.join("out");
-    let run = furrow_in(
-        tmp.path(),
-        &[
-            "simulate",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        &[],
-    );
+    let run = simulate(&tmp, &scene, &out);
     run.assert_failure();
     run.assert_stderr_contains(&[scene.to_str().unwrap()]);
     run.assert_stderr_contains(needles);
@@ -89,16 +80,7 @@ fn missing_scene_file() {
     let tmp = TempDir::new("missing_scene_file");
     let scene = tmp.join("no-such-scene.toml");
     let out = tmp.join("out");
-    let run = furrow_in(
-        tmp.path(),
-        &[
-            "simulate",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        &[],
-    );
+    let run = simulate(&tmp, &scene, &out);
     run.assert_failure();
     run.assert_stderr_contains(&[scene.to_str().unwrap(), "cannot read"]);
     assert!(!out.exists());

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use furrow_tests::{StatsLine, TempDir, dir_entries, furrow_in, parse_vtk, read_stats};
+use furrow_tests::{StatsLine, TempDir, dir_entries, furrow_in, parse_vtk, read_stats, simulate};
 
 /// The keys every `stats.jsonl` line must carry (there may be more, e.g. `steps`).
 const STATS_KEYS: &[&str] = &[
@@ -242,16 +242,7 @@ fn newtonian_block_scene_file() {
     let tmp = TempDir::new("newtonian_block_scene_file");
     let scene = tmp.write("block.toml", BLOCK_SCENE);
     let out = tmp.join("out");
-    let run = furrow_in(
-        tmp.path(),
-        &[
-            "simulate",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        &[],
-    );
+    let run = simulate(&tmp, &scene, &out);
     run.assert_success();
     assert!(run.stderr.contains("block.toml"), "{run}");
     let stats = check_output(&out, true, 0.02);
@@ -372,16 +363,7 @@ fn every_shape_kind_in_one_scene() {
     let tmp = TempDir::new("every_shape_kind_in_one_scene");
     let scene = tmp.write("mixed.toml", MIXED_SCENE);
     let out = tmp.join("out");
-    let run = furrow_in(
-        tmp.path(),
-        &[
-            "simulate",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        &[],
-    );
+    let run = simulate(&tmp, &scene, &out);
     run.assert_success();
     assert!(!run.stderr.contains("warning"), "unexpected warning: {run}");
     let stats = check_output(&out, true, 0.01);
