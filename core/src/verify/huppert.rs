@@ -31,6 +31,8 @@ pub struct HuppertRun {
     pub prefactor: f64,
     /// What was measured, in words.
     pub detail: String,
+    /// Relative volume drift over the run.
+    pub volume_drift: f64,
     /// Cost.
     pub figures: super::common::RunFigures,
 }
@@ -161,6 +163,7 @@ pub fn run_huppert(
         exponent,
         prefactor,
         detail,
+        volume_drift: (v1 - v0).abs() / v0,
         figures,
     })
 }
@@ -173,8 +176,15 @@ pub fn huppert(quick: bool) -> Vec<CaseResult> {
             exponent: e,
             prefactor: c,
             detail,
+            volume_drift,
             ..
         }) => vec![
+            CaseResult::new(
+                "huppert/volume",
+                volume_drift,
+                1e-3,
+                format!("volume drift {volume_drift:.3e} over the run"),
+            ),
             CaseResult::new("huppert/exponent", (e - 0.125).abs(), 0.01, detail.clone()),
             CaseResult::new(
                 "huppert/prefactor",

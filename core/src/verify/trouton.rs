@@ -89,22 +89,28 @@ fn middle(sim: &Simulation) -> usize {
         .unwrap_or(0)
 }
 
-/// Runs ballistic stretching for `steps` steps of `dt`, returns (time, λ_mid/λ0).
-fn stretch(mut sim: Simulation, steps: usize, dt: f64) -> Result<(f64, f64), String> {
+/// Runs ballistic stretching for `steps` steps of `dt`, returns (time, λ_mid/λ0, relative
+/// volume drift).
+fn stretch(mut sim: Simulation, steps: usize, dt: f64) -> Result<(f64, f64, f64), String> {
     let mid = middle(&sim);
     let l0 = sim.complex.particles.thickness[mid];
+    let v0 = sim.volume().map_err(|e| e.to_string())?;
     let mut t = 0.0;
     for _ in 0..steps {
         t += sim.step(dt).map_err(|e| e.to_string())?;
     }
-    sim.measure().map_err(|e| e.to_string())?;
-    Ok((t, sim.complex.particles.thickness[mid] / l0))
+    let v1 = sim.volume().map_err(|e| e.to_string())?;
+    Ok((
+        t,
+        sim.complex.particles.thickness[mid] / l0,
+        (v1 - v0).abs() / v0,
+    ))
 }
 
 fn results(
     case: &str,
     ratio: Result<(f64, f64), String>,
-    thinning: Result<(f64, f64), String>,
+    thinning: Result<(f64, f64, f64), String>,
     expected: &dyn Fn(f64) -> f64,
     rate: f64,
 ) -> Vec<CaseResult> {
@@ -119,7 +125,13 @@ fn results(
         Err(m) => out.push(CaseResult::failed(&format!("{case}/ratio"), RATIO_TOL, m)),
     }
     match thinning {
-        Ok((t, measured)) => {
+        Ok((t, measured, drift)) => {
+            out.push(CaseResult::new(
+                &format!("{case}/volume"),
+                drift,
+                1e-3,
+                format!("volume drift {drift:.3e} over the stretching run"),
+            ));
             let exact = expected(t);
             let got_rate = -measured.ln() / t;
             let exact_rate = -exact.ln() / t;
