@@ -59,13 +59,13 @@ fn demo_scene_is_bit_identical_on_one_and_two_threads() {
     compare(DEMO, 20);
 }
 
-/// The demo scene has 265 DOFs, fewer than one `REDUCTION_CHUNK` (4096), so every parallel
+/// The demo scene has 711 DOFs, fewer than one `REDUCTION_CHUNK` (4096), so every parallel
 /// kernel runs as a single task there. The same scene refined to 24 cells (over 4096 DOFs)
 /// makes the matrix-vector products and the ordered reductions split into several chunks.
 #[test]
 fn refined_demo_scene_is_bit_identical_on_one_and_two_threads() {
-    let refined = DEMO.replace("cells = 8 ", "cells = 24 ");
-    assert_ne!(refined, DEMO, "the demo scene's `cells = 8` line moved");
+    let refined = DEMO.replace("cells = 12 ", "cells = 24 ");
+    assert_ne!(refined, DEMO, "the demo scene's `cells = 12` line moved");
     let n = compare(&refined, 2);
     assert!(
         n > furrow_core::solve::REDUCTION_CHUNK,
