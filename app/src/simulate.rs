@@ -50,6 +50,7 @@ pub fn run(
         }
         Ok(stats)
     };
+    sim.evaluate_rheology()?;
     let first = emit(&mut sim, 0)?;
     if !quiet {
         eprintln!(

@@ -287,6 +287,16 @@ impl Simulation {
         &self.topology
     }
 
+    /// Evaluates the rheology (shear rate and viscosity per particle) from the current
+    /// velocities without stepping, so the initial state's output carries real viscosities.
+    pub fn evaluate_rheology(&mut self) -> Result<(), StepError> {
+        if self.plan.viscosity {
+            let frame = self.measure()?;
+            viscosity::update_viscosity(self, &frame);
+        }
+        Ok(())
+    }
+
     /// Measures the complex at the current positions and updates thickness (stage
     /// 'thickness'). Public so tests and output can inspect the same quantities.
     pub fn measure(&mut self) -> Result<Frame, StepError> {
