@@ -35,6 +35,9 @@ pub struct FrameStats {
     pub stage_seconds: BTreeMap<String, f64>,
     /// Linear-solver iterations per stage since the previous frame (summed).
     pub solver_iterations: BTreeMap<String, usize>,
+    /// Largest relative residual ‖b − Ax‖/‖b‖ any solve of each stage ended with since the
+    /// previous frame.
+    pub solver_residuals: BTreeMap<String, f64>,
 }
 
 impl FrameStats {
@@ -48,8 +51,11 @@ impl FrameStats {
             .map(|(k, v)| (k.to_string(), v))
             .collect();
         let mut solver_iterations = BTreeMap::new();
+        let mut solver_residuals: BTreeMap<String, f64> = BTreeMap::new();
         for r in std::mem::take(&mut sim.solve_stats).solves {
             *solver_iterations.entry(r.stage.to_string()).or_insert(0) += r.iterations;
+            let e = solver_residuals.entry(r.stage.to_string()).or_insert(0.0);
+            *e = e.max(r.relative_residual);
         }
         FrameStats {
             frame,
@@ -65,6 +71,7 @@ impl FrameStats {
             kinetic_energy: sim.complex.particles.kinetic_energy(),
             stage_seconds,
             solver_iterations,
+            solver_residuals,
         }
     }
 }
