@@ -13,6 +13,25 @@
 //! (viscosity laws, presets), [`contact`] (kinematic solids, friction), [`step`] (the time
 //! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`verify`]
 //! (closed-form verification cases).
+//!
+//! ```
+//! use furrow_core::scene::{spec::DEMO_SCENE, Scene};
+//!
+//! // The embedded demo: a glob of shear-thinning paint on the canvas.
+//! let mut scene = Scene::parse(DEMO_SCENE, "demo").expect("the demo parses");
+//! let mut sim = scene.build().expect("the demo is valid");
+//! let mass = sim.complex.particles.total_mass();
+//! let volume = sim.volume().expect("measurable");
+//! for _ in 0..5 {
+//!     sim.step(1e-3).expect("a stable step");
+//! }
+//! // Mass is exact; volume drifts by far less than 0.1 %.
+//! assert_eq!(sim.complex.particles.total_mass(), mass);
+//! assert!((sim.volume().unwrap() - volume).abs() < 1e-3 * volume);
+//! // Each stage reports its own time, and the solves their iterations.
+//! assert!(sim.stage_times.entries.iter().any(|(stage, _)| *stage == "pressure"));
+//! assert!(sim.solve_stats.solves.iter().all(|r| r.relative_residual <= 1e-6));
+//! ```
 
 // `!(x > 0.0)` is how this crate rejects NaN along with non-positive values; index loops
 // over several parallel attribute arrays read more plainly than zipped iterators.

@@ -20,6 +20,14 @@ impl Domain {
     pub const OPEN: Domain = Domain { period: [0.0; 3] };
 
     /// The edge vector `b − a`, wrapped to the minimum image along periodic axes.
+    ///
+    /// ```
+    /// use furrow_core::complex::Domain;
+    /// use glam::DVec3;
+    /// let d = Domain { period: [1.0, 0.0, 0.0] };
+    /// let e = d.delta(DVec3::new(0.95, 0.0, 0.0), DVec3::new(0.05, 2.0, 0.0));
+    /// assert!((e - DVec3::new(0.1, 2.0, 0.0)).length() < 1e-12);
+    /// ```
     #[inline]
     pub fn delta(&self, a: DVec3, b: DVec3) -> DVec3 {
         let mut d = b - a;

@@ -70,6 +70,14 @@ ViscosityLaw::from_engineering_convention.";
 ///
 /// There is no ½ factor: in simple shear `u = (g y, 0, 0)` the result is `√2 · g`, not `g`
 /// (see [`SHEAR_RATE_CONVENTION`]).
+///
+/// ```
+/// use furrow_core::rheology::shear_rate;
+/// use glam::{DMat3, DVec3};
+/// // Simple shear u = (2 y, 0, 0): ∂u/∂y = (2, 0, 0) is column y.
+/// let j = DMat3::from_cols(DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::ZERO);
+/// assert!((shear_rate(j) - 2.0 * 2f64.sqrt()).abs() < 1e-12);
+/// ```
 pub fn shear_rate(velocity_gradient: DMat3) -> f64 {
     let s = velocity_gradient + velocity_gradient.transpose();
     (s.x_axis.length_squared() + s.y_axis.length_squared() + s.z_axis.length_squared()).sqrt()
