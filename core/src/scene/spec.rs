@@ -60,6 +60,10 @@ pub struct SimulationSpec {
     /// Relative residual tolerance of the linear solves.
     #[serde(default = "d_tol")]
     pub tolerance: f64,
+    /// Steps a preconditioner may be reused while its matrix keeps its sparsity pattern
+    /// (0 = rebuild every step).
+    #[serde(default = "d_precond_reuse")]
+    pub preconditioner_reuse: u32,
     /// Iteration cap of the linear solves.
     #[serde(default = "d_maxit")]
     pub max_iterations: usize,
@@ -105,6 +109,9 @@ fn d_precond() -> String {
 }
 fn d_tol() -> f64 {
     1e-6
+}
+fn d_precond_reuse() -> u32 {
+    5
 }
 fn d_maxit() -> usize {
     2000
@@ -562,6 +569,7 @@ impl Scene {
             solver_path,
             min_thickness: s.min_thickness,
             volume_correction: s.volume_correction,
+            preconditioner_reuse: s.preconditioner_reuse,
             contact: ContactSettings {
                 margin: s.contact_margin.unwrap_or_else(|| {
                     1e-3 * complex

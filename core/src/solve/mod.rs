@@ -50,7 +50,7 @@ mod tests_edge;
 pub use csr::SymmetricCsr;
 pub use direct::DirectSolver;
 pub use fixtures::{grid_laplacian_3d, tet_grid_laplacian_3d};
-pub use pcg::PcgSolver;
+pub use pcg::{PcgSolver, SharedPreconditioner};
 pub use vector::{REDUCTION_CHUNK, dot, norm2};
 
 /// Which preconditioner [`PcgSolver`] builds for its matrix.

@@ -1,5 +1,7 @@
 //! Preconditioned conjugate gradients bound to one matrix.
 
+use std::sync::Arc;
+
 use super::precond::Preconditioner;
 use super::vector::{all_finite, cg_update, xpby};
 use super::{SolveError, SolveReport, SolveSettings, SymmetricCsr};
@@ -14,7 +16,8 @@ use rayon::prelude::*;
 pub struct PcgSolver<'a> {
     a: &'a SymmetricCsr,
     settings: SolveSettings,
-    precond: Preconditioner,
+    precond: Arc<Preconditioner>,
+    kind: super::PreconditionerKind,
 }
 
 impl<'a> PcgSolver<'a> {
@@ -37,12 +40,49 @@ impl<'a> PcgSolver<'a> {
                 iteration: 0,
             });
         }
-        let precond = Preconditioner::build(settings.preconditioner, a)?;
+        let precond = Arc::new(Preconditioner::build(settings.preconditioner, a)?);
         Ok(Self {
             a,
             settings,
             precond,
+            kind: settings.preconditioner,
         })
+    }
+
+    /// Like [`PcgSolver::new`], but reuses a preconditioner built earlier for a matrix of the
+    /// same sparsity pattern and kind (a *lagged* preconditioner: CG stays exact with any
+    /// fixed SPD preconditioner, only its iteration count can grow as the values drift).
+    /// Falls back to building a new one when the pattern or kind differ.
+    pub fn with_shared(
+        a: &'a SymmetricCsr,
+        settings: SolveSettings,
+        shared: &SharedPreconditioner,
+    ) -> Result<Self, SolveError> {
+        if shared.kind != settings.preconditioner || !shared.matches(a) {
+            return Self::new(a, settings);
+        }
+        if !all_finite(a.values()) {
+            return Err(SolveError::NonFinite {
+                what: "matrix values",
+                iteration: 0,
+            });
+        }
+        Ok(Self {
+            a,
+            settings,
+            precond: Arc::clone(&shared.precond),
+            kind: shared.kind,
+        })
+    }
+
+    /// The built preconditioner, to reuse for a later matrix of the same pattern.
+    pub fn share(&self) -> SharedPreconditioner {
+        SharedPreconditioner {
+            precond: Arc::clone(&self.precond),
+            kind: self.kind,
+            row_ptr: self.a.row_ptr().to_vec(),
+            col: self.a.col_indices().to_vec(),
+        }
     }
 
     /// The matrix this solver is bound to.
@@ -225,5 +265,22 @@ impl<'a> PcgSolver<'a> {
             .zip(xs.par_iter_mut())
             .map(|(b, x)| self.solve(b, x))
             .collect())
+    }
+}
+
+/// A built preconditioner kept for reuse with later matrices of the same sparsity pattern
+/// (see [`PcgSolver::with_shared`]).
+#[derive(Clone)]
+pub struct SharedPreconditioner {
+    precond: Arc<Preconditioner>,
+    kind: super::PreconditionerKind,
+    row_ptr: Vec<usize>,
+    col: Vec<u32>,
+}
+
+impl SharedPreconditioner {
+    /// Whether `a` has the pattern this preconditioner was built for.
+    pub fn matches(&self, a: &SymmetricCsr) -> bool {
+        a.row_ptr() == self.row_ptr.as_slice() && a.col_indices() == self.col.as_slice()
     }
 }

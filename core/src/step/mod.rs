@@ -64,6 +64,10 @@ pub struct Settings {
     pub min_thickness: f64,
     /// Contact parameters.
     pub contact: ContactSettings,
+    /// How many later steps may reuse a stage's preconditioner while its matrix keeps the
+    /// same sparsity pattern (0 = rebuild every step). CG is exact with any fixed SPD
+    /// preconditioner; a lagged one only costs iterations as the values drift.
+    pub preconditioner_reuse: u32,
     /// Fraction of each tet particle's volume error (W_n − m/ρ) the projection removes per
     /// step (0 = off, 1 = all).
     pub volume_correction: f64,
@@ -189,6 +193,8 @@ pub struct Simulation {
     warm_pressure: Vec<f64>,
     warm: viscosity::WarmStarts,
     direct: solver::DirectCache,
+    /// Preconditioners kept for reuse, per stage: (stage, preconditioner, times reused).
+    precond_cache: Vec<(&'static str, crate::solve::SharedPreconditioner, u32)>,
 }
 
 impl Frame {
@@ -277,6 +283,7 @@ impl Simulation {
             warm_pressure: Vec::new(),
             warm: viscosity::WarmStarts::default(),
             direct: solver::DirectCache::default(),
+            precond_cache: Vec::new(),
         };
         sim.topology.dofs = DofMap::new(&sim.complex, &sim.topology.incidence);
         sim

@@ -46,7 +46,27 @@ impl<'a> Solver<'a> {
             SolverPath::Iterative => {
                 let mut settings = sim.settings.solver;
                 settings.absolute_tolerance = settings.absolute_tolerance.max(absolute_tolerance);
-                Kind::Iterative(PcgSolver::new(a, settings).map_err(err)?)
+                let reuse = sim.settings.preconditioner_reuse;
+                let cached = sim.precond_cache.iter().position(|c| c.0 == stage);
+                let pcg = match cached {
+                    Some(k)
+                        if sim.precond_cache[k].2 < reuse && sim.precond_cache[k].1.matches(a) =>
+                    {
+                        sim.precond_cache[k].2 += 1;
+                        PcgSolver::with_shared(a, settings, &sim.precond_cache[k].1).map_err(err)?
+                    }
+                    _ => {
+                        let pcg = PcgSolver::new(a, settings).map_err(err)?;
+                        if reuse > 0 {
+                            if let Some(k) = cached {
+                                sim.precond_cache.swap_remove(k);
+                            }
+                            sim.precond_cache.push((stage, pcg.share(), 0));
+                        }
+                        pcg
+                    }
+                };
+                Kind::Iterative(pcg)
             }
             SolverPath::Direct => {
                 let pos = sim.direct.solvers.iter().position(|s| s.0 == stage);

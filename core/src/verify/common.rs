@@ -25,6 +25,8 @@ pub fn settings(max_dt: f64) -> Settings {
         solver_path: SolverPath::Iterative,
         min_thickness: 1e-9,
         volume_correction: 1.0,
+        // Verification rebuilds every preconditioner every step (the recorded figures).
+        preconditioner_reuse: 0,
         contact: ContactSettings {
             margin: 0.0,
             mu_ref: 1.0,
