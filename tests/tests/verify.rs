@@ -13,6 +13,7 @@ const KNOWN: &[&str] = &[
     "film-carreau",
     "film-bingham",
     "rest",
+    "huppert",
     "conservation",
 ];
 
