@@ -101,15 +101,24 @@ pub fn project_with_target(
             fixed[d] = true;
         }
     }
-    // Equal-order (P1–P1) tets leave near-null pressure modes that do not move the velocity
-    // (G q ≈ 0, BRIEF §4.5); a relative 1e-9 of the diagonal on tet DOFs makes the matrix
-    // definite so the direct path factors it, at no visible cost to the velocity.
+    // The diagonal of Gᵀ M G, known before assembly. Equal-order (P1–P1) tets leave near-null
+    // pressure modes that do not move the velocity (G q ≈ 0, BRIEF §4.5); a relative 1e-9 of
+    // it on tet DOFs makes the matrix definite so the direct path factors it, at no visible
+    // cost to the velocity. A DOF whose particles are all stuck has an empty row: it is
+    // pinned to q = 0 like the inviscid codim DOFs.
+    let mut gmg = vec![0.0; n];
     for i in 0..np {
         let (ds, cs) = g.row(i);
         for (&d, &c) in ds.iter().zip(cs) {
-            if (d as usize) < n_tet {
-                diag[d as usize] += PRESSURE_REGULARIZATION * c.dot(metric[i] * c);
-            }
+            gmg[d as usize] += c.dot(metric[i] * c);
+        }
+    }
+    for d in 0..n {
+        if d < n_tet {
+            diag[d] += PRESSURE_REGULARIZATION * gmg[d];
+        }
+        if !(diag[d] + gmg[d] > 0.0) {
+            fixed[d] = true;
         }
     }
     let nm = assemble_normal_matrix(
@@ -120,40 +129,31 @@ pub fn project_with_target(
         Some(&fixed),
     )
     .map_err(|cause| sim.assembly_error("pressure", cause))?;
-    // A DOF all of whose particles are stuck has an empty row: pin it as well.
-    let a_diag = nm.matrix.diagonal();
-    let pinned: Vec<usize> = (0..n)
-        .filter(|&d| !fixed[d] && !(a_diag[d] > 0.0))
-        .collect();
-    let nm = if pinned.is_empty() {
-        nm
-    } else {
-        for d in pinned {
-            fixed[d] = true;
-        }
-        assemble_normal_matrix(
-            &g,
-            ParticleMetric::Tensor(&metric),
-            1.0,
-            &diag,
-            Some(&fixed),
-        )
-        .map_err(|cause| sim.assembly_error("pressure", cause))?
-    };
 
     let mut rhs = g.apply_transpose(&sim.complex.particles.v);
+    // Rounding level of the right-hand side, |Gᵀ||v*| per DOF, for the solver's absolute
+    // floor: a right-hand side that is pure rounding noise is not chased into the noise.
+    let mut rhs_abs = vec![0.0; n];
+    for (i, vi) in sim.complex.particles.v.iter().enumerate() {
+        let (ds, cs) = g.row(i);
+        for (&d, &c) in ds.iter().zip(cs) {
+            rhs_abs[d as usize] += c.length() * vi.length();
+        }
+    }
     // Volume correction: each tet-vertex DOF's control volume W_n is driven back to its rest
-    // volume m/ρ over one step (a target divergence (m/ρ − W_n)/Δt), so per-particle volume
+    // volume m/ρ over one step (a target divergence β (m/ρ − W_n)/Δt), so per-particle volume
     // does not drift; the free surface makes this well posed.
     let beta = sim.settings.volume_correction;
     if beta > 0.0 {
         let p = &sim.complex.particles;
         for (d, &i) in dofs_particles.iter().enumerate() {
             let i = i as usize;
+            let rest = p.mass[i] / p.density[i];
+            let w = frame.volumes.w[i];
             if frame.volumes.tri_share[i] == 0.0 && frame.volumes.seg_share[i] == 0.0 {
-                let rest = p.mass[i] / p.density[i];
-                rhs[d] += beta * (rest - frame.volumes.w[i]) / dt;
+                rhs[d] += beta * (rest - w) / dt;
             }
+            rhs_abs[d] += beta * (rest + w) / dt;
         }
     }
     if let Some(r) = target_divergence {
@@ -167,21 +167,6 @@ pub fn project_with_target(
     } else {
         vec![0.0; n]
     };
-    // Rounding level of Gᵀv*: |Gᵀ||v*| summed per DOF.
-    let mut rhs_abs = vec![0.0; n];
-    for (i, vi) in sim.complex.particles.v.iter().enumerate() {
-        let (ds, cs) = g.row(i);
-        for (&d, &c) in ds.iter().zip(cs) {
-            rhs_abs[d as usize] += c.length() * vi.length();
-        }
-    }
-    if beta > 0.0 {
-        let p = &sim.complex.particles;
-        for (d, &i) in dofs_particles.iter().enumerate() {
-            let i = i as usize;
-            rhs_abs[d] += beta * (p.mass[i] / p.density[i] + frame.volumes.w[i]) / dt;
-        }
-    }
     let floor = 1e-13 * rhs_abs.iter().map(|x| x * x).sum::<f64>().sqrt();
     let mut solver = Solver::new(sim, &nm.matrix, "pressure", floor)?;
     let report = solver.solve(&rhs, &mut q)?;
