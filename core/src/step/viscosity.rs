@@ -110,9 +110,14 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
 
     // Explicit part: σ_i = μ_i J_iᵀ, f_{k,m} = −Σ_i g^N_{i,m} · σ_i[k,:] (BRIEF §5.2).
     let inc = &sim.topology.incidence;
-    let grads = velocity_gradients(&frame.gn, &u_old, w);
     let mut u_star = u_old.clone();
-    for i in 0..p.len() {
+    let has_codim = !sim.complex.tris.is_empty() || !sim.complex.segs.is_empty();
+    let grads = if has_codim {
+        velocity_gradients(&frame.gn, &u_old, w)
+    } else {
+        Vec::new()
+    };
+    for i in (0..p.len()).filter(|_| has_codim) {
         let mu = sim.viscosity[i];
         // Only codimensional particles: in a tet, ∇·(μ∇uᵀ) = μ∇(∇·u) + ∇uᵀ∇μ, whose first
         // part the projection removes and whose second we neglect; explicit, it is unstable
@@ -139,15 +144,11 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
     let metric = frame.diffusion_metric(&sim.complex, &sim.viscosity, Some(&sim.tet_viscosity));
     let np = sim.complex.particles.len();
     let codim_metric: Vec<f64> = metric[..np].iter().map(|m| dt * m).collect();
-    let tet_coef: Vec<f64> = sim
-        .complex
-        .tets
+    // Tet rows of the metric are μ_t/(ρ_t V_t); the stress blocks take Δt μ_t/ρ_t.
+    let tet_coef: Vec<f64> = metric[np..]
         .iter()
-        .enumerate()
-        .map(|(t, tet)| {
-            let rho = tet.iter().map(|&v| p.density[v as usize]).sum::<f64>() / 4.0;
-            dt * sim.tet_viscosity[t] / rho
-        })
+        .zip(&frame.geometry.tet_vol)
+        .map(|(m, v)| dt * m * v)
         .collect();
     let (fixed, fixed_val) = fixed_dofs(sim);
     let nm = assemble_viscosity_system(
