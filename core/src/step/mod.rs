@@ -307,22 +307,9 @@ impl Simulation {
     /// Measures the complex at the current positions and updates thickness (stage
     /// 'thickness'). Public so tests and output can inspect the same quantities.
     pub fn measure(&mut self) -> Result<Frame, StepError> {
-        let geometry = ElementGeometry::new(&self.complex).map_err(|e| StepError::Geometry {
-            step: self.step_index,
-            time: self.time,
-            stage: "advect",
-            what: e.to_string(),
-        })?;
+        let (geometry, volumes) = self.measure_volumes()?;
         let inc = &self.topology.incidence;
         let dofs = &self.topology.dofs;
-        let mut volumes = ControlVolumes::new(&self.complex, inc, &geometry, dofs);
-        volumes.update_thickness(
-            &mut self.complex,
-            inc,
-            &geometry,
-            dofs,
-            self.settings.min_thickness,
-        );
         let gn = ParticleGradient::new(GradientKind::Neumann, &self.complex, inc, &geometry, dofs);
         let diffusion =
             ParticleGradient::new(GradientKind::Diffusion, &self.complex, inc, &geometry, dofs);
@@ -486,6 +473,28 @@ impl Simulation {
 
     /// Total control volume Σ W_n at the current positions (m³).
     pub fn volume(&mut self) -> Result<f64, StepError> {
-        Ok(self.measure()?.volumes.total_volume())
+        Ok(self.measure_volumes()?.1.total_volume())
+    }
+
+    /// Element geometry and control volumes after the thickness update (the part of
+    /// [`Simulation::measure`] that volumes need, without the operators).
+    fn measure_volumes(&mut self) -> Result<(ElementGeometry, ControlVolumes), StepError> {
+        let geometry = ElementGeometry::new(&self.complex).map_err(|e| StepError::Geometry {
+            step: self.step_index,
+            time: self.time,
+            stage: "advect",
+            what: e.to_string(),
+        })?;
+        let inc = &self.topology.incidence;
+        let dofs = &self.topology.dofs;
+        let mut volumes = ControlVolumes::new(&self.complex, inc, &geometry, dofs);
+        volumes.update_thickness(
+            &mut self.complex,
+            inc,
+            &geometry,
+            dofs,
+            self.settings.min_thickness,
+        );
+        Ok((geometry, volumes))
     }
 }
