@@ -7,6 +7,7 @@
 pub mod dofs;
 pub mod geometry;
 pub mod incidence;
+pub mod mutation;
 pub mod volumes;
 
 use glam::{DMat3, DVec3};
@@ -39,6 +40,23 @@ pub struct Particles {
     pub length_scale: Vec<f64>,
     /// Index into the scene's material table.
     pub material: Vec<u16>,
+    /// Extra per-particle quantities added by later layers (pigment concentrations, ...):
+    /// each is blended by mass weight through the one mutation path of [`mutation`], so
+    /// remeshing carries them without knowing what they are.
+    pub channels: Vec<Channel>,
+}
+
+/// A named per-particle quantity of fixed width, stored particle-major
+/// (`data[i*width..(i+1)*width]` belongs to particle i). Remeshing blends it by mass weight,
+/// which is right for any intensive quantity (a concentration, a colour weight).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Channel {
+    /// What it is ("pigment", ...).
+    pub name: String,
+    /// Values per particle.
+    pub width: usize,
+    /// The values.
+    pub data: Vec<f64>,
 }
 
 impl Particles {
@@ -75,6 +93,9 @@ impl Particles {
         self.fp.push(DMat3::IDENTITY);
         self.length_scale.push(length_scale);
         self.material.push(material);
+        for ch in &mut self.channels {
+            ch.data.extend(std::iter::repeat_n(0.0, ch.width));
+        }
         (self.x.len() - 1) as u32
     }
 
