@@ -1,8 +1,9 @@
 //! The one mutation path for particle attributes (remeshing, snapping, sources).
 //!
-//! Every topological operation creates, merges or removes particles only through the three
+//! Every topological operation creates, merges or removes particles only through the
 //! primitives here: [`Particles::split_off`] (a new particle takes given mass fractions of
-//! existing ones), [`Particles::absorb`] (one particle takes all of another) and
+//! existing ones), [`Particles::absorb`] (one particle takes all of another),
+//! [`Particles::transfer`] (some mass moves between two particles) and
 //! [`Particles::retain`] (compaction). Each destructures [`Particles`] exhaustively, so an
 //! attribute added to the struct does not compile until it is handled here, and only here;
 //! quantities added by later layers go in [`Channel`]s, which these primitives blend without
@@ -194,6 +195,7 @@ impl Particles {
             .map(|&(k, r)| r.clamp(0.0, 1.0) * self.mass[k as usize])
             .collect();
         let total: f64 = moved.iter().sum();
+        assert!(total > 0.0, "split_off moves no mass: {sources:?} masses {:?}", sources.iter().map(|s| self.mass[s.0 as usize]).collect::<Vec<_>>());
         let w: Vec<(u32, f64)> = sources
             .iter()
             .zip(&moved)
@@ -222,6 +224,7 @@ impl Particles {
     pub fn absorb(&mut self, into: u32, from: u32, x: DVec3, lineage: &mut Lineage) {
         let (i, j) = (into as usize, from as usize);
         let m = self.mass[i] + self.mass[j];
+        assert!(m > 0.0, "absorb of two massless particles {i} {j}");
         let w = [(into, self.mass[i] / m), (from, self.mass[j] / m)];
         blend_into(self, &w, i, x);
         self.mass[i] = m;
@@ -231,6 +234,28 @@ impl Particles {
             (&lineage.parents[j], w[1].1),
         ]);
         lineage.parents[i] = mixed;
+    }
+
+    /// Moves `amount` kg (at most all but a sliver of its mass) from particle `from` to
+    /// particle `to`: the moved part carries `from`'s velocity and intensive attributes, which
+    /// `to` blends in by mass; `from` keeps its own. Mass and momentum are exact.
+    pub fn transfer(&mut self, from: u32, to: u32, amount: f64, lineage: &mut Lineage) {
+        let (i, j) = (from as usize, to as usize);
+        let amount = amount.clamp(0.0, self.mass[i]);
+        if !(amount > 0.0) {
+            return;
+        }
+        let m = self.mass[j] + amount;
+        let w = [(to, self.mass[j] / m), (from, amount / m)];
+        let x = self.x[j];
+        blend_into(self, &w, j, x);
+        self.mass[j] = m;
+        self.mass[i] -= amount;
+        let mixed = Parents::mix(&[
+            (&lineage.parents[j], w[0].1),
+            (&lineage.parents[i], w[1].1),
+        ]);
+        lineage.parents[j] = mixed;
     }
 
     /// Keeps the particles with `keep[i]`, in order; returns the old → new index map

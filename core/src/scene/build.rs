@@ -9,7 +9,7 @@ use glam::DVec3;
 use crate::complex::Complex;
 
 /// Common per-shape particle attributes.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct ShapeAttributes {
     /// Material index.
     pub material: u16,

@@ -7,7 +7,9 @@ pub mod film;
 pub mod heat;
 pub mod huppert;
 pub mod profile;
+pub mod remesh_soak;
 pub mod rest;
+pub mod smooth_field;
 pub mod trouton;
 
 use serde::Serialize;

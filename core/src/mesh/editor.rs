@@ -1,0 +1,486 @@
+//! The mesh editor: a complex opened for local topological edits.
+//!
+//! Every remeshing operation goes through the small set of primitives here: add or remove a
+//! tet, triangle or segment, replace a vertex in an element, and the particle primitives of
+//! [`crate::complex::mutation`] (split off, absorb). The editor keeps per-particle incidence
+//! up to date after each primitive, so local queries (the elements around an edge, whether a
+//! face is on the boundary) are cheap, and it records every particle's parents. Removed
+//! elements and absorbed particles are tombstones until [`MeshEditor::finish`] compacts them.
+
+use glam::DVec3;
+
+use crate::complex::mutation::Lineage;
+use crate::complex::{Complex, geometry};
+
+/// A complex being edited (see the module documentation).
+#[derive(Clone)]
+pub struct MeshEditor {
+    /// The complex; element lists hold tombstones until [`MeshEditor::finish`].
+    pub complex: Complex,
+    /// Parents of every particle in terms of the complex the editor was opened on.
+    pub lineage: Lineage,
+    tet_alive: Vec<bool>,
+    tri_alive: Vec<bool>,
+    seg_alive: Vec<bool>,
+    vtet: Vec<Vec<u32>>,
+    vtri: Vec<Vec<u32>>,
+    vseg: Vec<Vec<u32>>,
+    dead: Vec<bool>,
+}
+
+fn incident<const K: usize>(n: usize, elems: &[[u32; K]]) -> Vec<Vec<u32>> {
+    let mut v = vec![Vec::new(); n];
+    for (e, el) in elems.iter().enumerate() {
+        for &p in el {
+            v[p as usize].push(e as u32);
+        }
+    }
+    v
+}
+
+fn unlink(list: &mut Vec<u32>, e: u32) {
+    if let Some(k) = list.iter().position(|&x| x == e) {
+        list.swap_remove(k);
+    }
+}
+
+impl MeshEditor {
+    /// Opens `complex` for editing.
+    pub fn new(complex: Complex) -> Self {
+        let n = complex.particles.len();
+        MeshEditor {
+            lineage: Lineage::identity(n),
+            tet_alive: vec![true; complex.tets.len()],
+            tri_alive: vec![true; complex.tris.len()],
+            seg_alive: vec![true; complex.segs.len()],
+            vtet: incident(n, &complex.tets),
+            vtri: incident(n, &complex.tris),
+            vseg: incident(n, &complex.segs),
+            dead: vec![false; n],
+            complex,
+        }
+    }
+
+    /// Number of particle slots (including absorbed ones).
+    pub fn len(&self) -> usize {
+        self.complex.particles.len()
+    }
+
+    /// Whether there are no particle slots.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Whether particle `i` has been absorbed into another.
+    pub fn is_dead(&self, i: u32) -> bool {
+        self.dead[i as usize]
+    }
+
+    /// Live tets containing `i` (unordered).
+    pub fn tets_of(&self, i: u32) -> &[u32] {
+        &self.vtet[i as usize]
+    }
+
+    /// Live free triangles containing `i`.
+    pub fn tris_of(&self, i: u32) -> &[u32] {
+        &self.vtri[i as usize]
+    }
+
+    /// Live free segments containing `i`.
+    pub fn segs_of(&self, i: u32) -> &[u32] {
+        &self.vseg[i as usize]
+    }
+
+    /// Whether `i` belongs to no element.
+    pub fn is_point(&self, i: u32) -> bool {
+        let i = i as usize;
+        self.vtet[i].is_empty() && self.vtri[i].is_empty() && self.vseg[i].is_empty()
+    }
+
+    /// Whether tet `t` is live.
+    pub fn tet_alive(&self, t: u32) -> bool {
+        self.tet_alive[t as usize]
+    }
+
+    /// Whether triangle `f` is live.
+    pub fn tri_alive(&self, f: u32) -> bool {
+        self.tri_alive[f as usize]
+    }
+
+    /// Whether segment `s` is live.
+    pub fn seg_alive(&self, s: u32) -> bool {
+        self.seg_alive[s as usize]
+    }
+
+    /// Position of particle `i`.
+    #[inline]
+    pub fn x(&self, i: u32) -> DVec3 {
+        self.complex.particles.x[i as usize]
+    }
+
+    /// Minimum-image vector from `a` to `b`.
+    #[inline]
+    pub fn edge(&self, a: u32, b: u32) -> DVec3 {
+        self.complex.edge(a, b)
+    }
+
+    /// Mean meshing length scale of the given particles.
+    pub fn mean_h(&self, vs: &[u32]) -> f64 {
+        let h = &self.complex.particles.length_scale;
+        vs.iter().map(|&v| h[v as usize]).sum::<f64>() / vs.len() as f64
+    }
+
+    /// Signed volume of the tet with vertices `t` (positions as stored).
+    pub fn tet_volume(&self, t: [u32; 4]) -> f64 {
+        geometry::tet_signed_volume(
+            self.edge(t[0], t[1]),
+            self.edge(t[0], t[2]),
+            self.edge(t[0], t[3]),
+        )
+    }
+
+    /// Adds a tet (the caller guarantees positive orientation); returns its index.
+    pub fn add_tet(&mut self, t: [u32; 4]) -> u32 {
+        let id = self.complex.tets.len() as u32;
+        self.complex.tets.push(t);
+        self.tet_alive.push(true);
+        for &v in &t {
+            self.vtet[v as usize].push(id);
+        }
+        id
+    }
+
+    /// Adds a free triangle; returns its index.
+    pub fn add_tri(&mut self, f: [u32; 3]) -> u32 {
+        let id = self.complex.tris.len() as u32;
+        self.complex.tris.push(f);
+        self.tri_alive.push(true);
+        for &v in &f {
+            self.vtri[v as usize].push(id);
+        }
+        id
+    }
+
+    /// Adds a free segment; returns its index.
+    pub fn add_seg(&mut self, s: [u32; 2]) -> u32 {
+        let id = self.complex.segs.len() as u32;
+        self.complex.segs.push(s);
+        self.seg_alive.push(true);
+        for &v in &s {
+            self.vseg[v as usize].push(id);
+        }
+        id
+    }
+
+    /// Removes tet `t`.
+    pub fn remove_tet(&mut self, t: u32) {
+        if std::mem::replace(&mut self.tet_alive[t as usize], false) {
+            for v in self.complex.tets[t as usize] {
+                unlink(&mut self.vtet[v as usize], t);
+            }
+        }
+    }
+
+    /// Removes triangle `f`.
+    pub fn remove_tri(&mut self, f: u32) {
+        if std::mem::replace(&mut self.tri_alive[f as usize], false) {
+            for v in self.complex.tris[f as usize] {
+                unlink(&mut self.vtri[v as usize], f);
+            }
+        }
+    }
+
+    /// Removes segment `s`.
+    pub fn remove_seg(&mut self, s: u32) {
+        if std::mem::replace(&mut self.seg_alive[s as usize], false) {
+            for v in self.complex.segs[s as usize] {
+                unlink(&mut self.vseg[v as usize], s);
+            }
+        }
+    }
+
+    /// Replaces vertex `old` by `new` in every element of `old` (elements that would then
+    /// repeat a vertex are removed first by the caller). Incidence follows.
+    pub fn replace_vertex(&mut self, old: u32, new: u32) {
+        for t in std::mem::take(&mut self.vtet[old as usize]) {
+            for v in self.complex.tets[t as usize].iter_mut() {
+                if *v == old {
+                    *v = new;
+                }
+            }
+            self.vtet[new as usize].push(t);
+        }
+        for f in std::mem::take(&mut self.vtri[old as usize]) {
+            for v in self.complex.tris[f as usize].iter_mut() {
+                if *v == old {
+                    *v = new;
+                }
+            }
+            self.vtri[new as usize].push(f);
+        }
+        for s in std::mem::take(&mut self.vseg[old as usize]) {
+            for v in self.complex.segs[s as usize].iter_mut() {
+                if *v == old {
+                    *v = new;
+                }
+            }
+            self.vseg[new as usize].push(s);
+        }
+    }
+
+    /// Creates a particle at `x` from mass fractions of `sources` (see
+    /// [`crate::complex::Particles::split_off`]).
+    pub fn split_off(&mut self, sources: &[(u32, f64)], x: DVec3) -> u32 {
+        let x = self.complex.domain.wrap(x);
+        let id = self.complex.particles.split_off(sources, x, &mut self.lineage);
+        self.vtet.push(Vec::new());
+        self.vtri.push(Vec::new());
+        self.vseg.push(Vec::new());
+        self.dead.push(false);
+        id
+    }
+
+    /// Particle `into` absorbs particle `from` and moves to `x`; `from` must already have no
+    /// elements (the caller rewrote or removed them).
+    pub fn absorb(&mut self, into: u32, from: u32, x: DVec3) {
+        debug_assert!(self.is_point(from), "absorbed particle still has elements");
+        let x = self.complex.domain.wrap(x);
+        self.complex
+            .particles
+            .absorb(into, from, x, &mut self.lineage);
+        self.dead[from as usize] = true;
+    }
+
+    /// Moves `amount` kg from `from` to `to` (see [`crate::complex::Particles::transfer`]).
+    pub fn transfer(&mut self, from: u32, to: u32, amount: f64) {
+        self.complex
+            .particles
+            .transfer(from, to, amount, &mut self.lineage);
+    }
+
+    /// Control volume W_n of Eq. 4 of particle `i` from its live elements and its current
+    /// thickness (m/ρ for a point).
+    pub fn control_volume(&self, i: u32) -> f64 {
+        let p = &self.complex.particles;
+        if self.is_point(i) {
+            return p.mass[i as usize] / p.density[i as usize];
+        }
+        let lam = p.thickness[i as usize];
+        let mut w = 0.0;
+        for &t in self.tets_of(i) {
+            w += self.tet_volume(self.complex.tets[t as usize]).abs() / 4.0;
+        }
+        for &f in self.tris_of(i) {
+            let [a, b, c] = self.complex.tris[f as usize];
+            w += lam * 0.5 * self.edge(a, b).cross(self.edge(a, c)).length() / 3.0;
+        }
+        for &s in self.segs_of(i) {
+            let [a, b] = self.complex.segs[s as usize];
+            w += 0.25 * std::f64::consts::PI * lam * lam * self.edge(a, b).length() / 2.0;
+        }
+        w
+    }
+
+    /// Live tets containing both `a` and `b`.
+    pub fn edge_tets(&self, a: u32, b: u32) -> Vec<u32> {
+        self.vtet[a as usize]
+            .iter()
+            .copied()
+            .filter(|&t| self.complex.tets[t as usize].contains(&b))
+            .collect()
+    }
+
+    /// Live triangles containing both `a` and `b`.
+    pub fn edge_tris(&self, a: u32, b: u32) -> Vec<u32> {
+        self.vtri[a as usize]
+            .iter()
+            .copied()
+            .filter(|&f| self.complex.tris[f as usize].contains(&b))
+            .collect()
+    }
+
+    /// Live segments joining `a` and `b`.
+    pub fn edge_segs(&self, a: u32, b: u32) -> Vec<u32> {
+        self.vseg[a as usize]
+            .iter()
+            .copied()
+            .filter(|&s| self.complex.segs[s as usize].contains(&b))
+            .collect()
+    }
+
+    /// Whether `a` and `b` share any live element.
+    pub fn adjacent(&self, a: u32, b: u32) -> bool {
+        self.vtet[a as usize]
+            .iter()
+            .any(|&t| self.complex.tets[t as usize].contains(&b))
+            || self.vtri[a as usize]
+                .iter()
+                .any(|&f| self.complex.tris[f as usize].contains(&b))
+            || self.vseg[a as usize]
+                .iter()
+                .any(|&s| self.complex.segs[s as usize].contains(&b))
+    }
+
+    /// The particles sharing an element with `a`, sorted, without `a`.
+    pub fn neighbours(&self, a: u32) -> Vec<u32> {
+        let mut out = Vec::new();
+        for &t in &self.vtet[a as usize] {
+            out.extend_from_slice(&self.complex.tets[t as usize]);
+        }
+        for &f in &self.vtri[a as usize] {
+            out.extend_from_slice(&self.complex.tris[f as usize]);
+        }
+        for &s in &self.vseg[a as usize] {
+            out.extend_from_slice(&self.complex.segs[s as usize]);
+        }
+        out.sort_unstable();
+        out.dedup();
+        out.retain(|&v| v != a);
+        out
+    }
+
+    /// Number of live tets having the face `{a, b, c}`.
+    pub fn face_tet_count(&self, a: u32, b: u32, c: u32) -> usize {
+        self.vtet[a as usize]
+            .iter()
+            .filter(|&&t| {
+                let tt = &self.complex.tets[t as usize];
+                tt.contains(&b) && tt.contains(&c)
+            })
+            .count()
+    }
+
+    /// Whether `a` lies on the boundary of the tet region (on a face of exactly one tet), or
+    /// belongs to a triangle, a segment or nothing: the vertices that may snap (paper §8).
+    pub fn is_boundary_vertex(&self, a: u32) -> bool {
+        let i = a as usize;
+        if !self.vtri[i].is_empty() || !self.vseg[i].is_empty() || self.vtet[i].is_empty() {
+            return true;
+        }
+        self.vtet[i].iter().any(|&t| {
+            let tt = self.complex.tets[t as usize];
+            let others: Vec<u32> = tt.iter().copied().filter(|&v| v != a).collect();
+            (0..3).any(|k| {
+                let (b, c) = (others[k], others[(k + 1) % 3]);
+                self.face_tet_count(a, b, c) == 1
+            })
+        })
+    }
+
+    /// Whether a live tet has exactly the vertex set of `t`.
+    pub fn has_tet(&self, t: [u32; 4]) -> bool {
+        let mut s = t;
+        s.sort_unstable();
+        self.vtet[t[0] as usize].iter().any(|&k| {
+            let mut o = self.complex.tets[k as usize];
+            o.sort_unstable();
+            o == s
+        })
+    }
+
+    /// Whether a live free triangle has exactly the vertex set of `f`.
+    pub fn has_tri(&self, f: [u32; 3]) -> bool {
+        let mut s = f;
+        s.sort_unstable();
+        self.vtri[f[0] as usize].iter().any(|&k| {
+            let mut o = self.complex.tris[k as usize];
+            o.sort_unstable();
+            o == s
+        })
+    }
+
+    /// Whether `{a, b}` is an edge of a live tet or free triangle (so not free).
+    pub fn edge_in_higher(&self, a: u32, b: u32) -> bool {
+        self.vtet[a as usize]
+            .iter()
+            .any(|&t| self.complex.tets[t as usize].contains(&b))
+            || self.vtri[a as usize]
+                .iter()
+                .any(|&f| self.complex.tris[f as usize].contains(&b))
+    }
+
+    /// Whether `{a, b, c}` is a face of a live tet.
+    pub fn face_in_tet(&self, a: u32, b: u32, c: u32) -> bool {
+        self.face_tet_count(a, b, c) > 0
+    }
+
+    /// Removes the free triangles and segments of `v` that are no longer maximal (a face or
+    /// edge of a higher element) or that duplicate another, after an edit around `v`.
+    /// Returns how many were removed.
+    pub fn tidy_around(&mut self, v: u32) -> usize {
+        let mut removed = 0;
+        let mut tris = self.vtri[v as usize].clone();
+        tris.sort_unstable();
+        for (k, &f) in tris.iter().enumerate() {
+            let ff = self.complex.tris[f as usize];
+            let mut key = ff;
+            key.sort_unstable();
+            let dup = tris[..k].iter().any(|&g| {
+                self.tri_alive(g) && {
+                    let mut o = self.complex.tris[g as usize];
+                    o.sort_unstable();
+                    o == key
+                }
+            });
+            if dup || self.face_in_tet(ff[0], ff[1], ff[2]) {
+                self.remove_tri(f);
+                removed += 1;
+            }
+        }
+        let mut segs = self.vseg[v as usize].clone();
+        segs.sort_unstable();
+        for (k, &s) in segs.iter().enumerate() {
+            let [a, b] = self.complex.segs[s as usize];
+            let dup = segs[..k].iter().any(|&g| {
+                self.seg_alive(g) && {
+                    let [c, d] = self.complex.segs[g as usize];
+                    (c == a && d == b) || (c == b && d == a)
+                }
+            });
+            if dup || self.edge_in_higher(a, b) {
+                self.remove_seg(s);
+                removed += 1;
+            }
+        }
+        removed
+    }
+
+    /// The complex as it stands, compacted (for checks between operations).
+    pub fn snapshot(&self) -> Complex {
+        self.clone().finish().0
+    }
+
+    /// Compacts tombstones and returns the edited complex and the lineage of its particles
+    /// (in terms of the complex the editor was opened on).
+    pub fn finish(self) -> (Complex, Lineage) {
+        let MeshEditor {
+            mut complex,
+            mut lineage,
+            tet_alive,
+            tri_alive,
+            seg_alive,
+            dead,
+            ..
+        } = self;
+        let keep: Vec<bool> = dead.iter().map(|&d| !d).collect();
+        let remap = complex.particles.retain(&keep, &mut lineage);
+        fn compact<const K: usize>(
+            elems: &mut Vec<[u32; K]>,
+            alive: &[bool],
+            remap: &[u32],
+        ) {
+            let mut k = alive.iter();
+            elems.retain(|_| *k.next().expect("one flag per element"));
+            for e in elems.iter_mut() {
+                for v in e.iter_mut() {
+                    *v = remap[*v as usize];
+                    debug_assert!(*v != u32::MAX, "a live element refers to a dead particle");
+                }
+            }
+        }
+        compact(&mut complex.tets, &tet_alive, &remap);
+        compact(&mut complex.tris, &tri_alive, &remap);
+        compact(&mut complex.segs, &seg_alive, &remap);
+        (complex, lineage)
+    }
+}

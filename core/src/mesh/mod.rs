@@ -1,0 +1,358 @@
+//! Adaptive codimensional meshing (paper §8; BRIEF §9): edge split and collapse with
+//! thresholds from the mean of the incident particles' meshing length scales, tet flips for
+//! quality, the boundary-vertex snap that merges elements across codimensions, and the
+//! codimension transitions (tet → triangles → segments → droplets, back up by snapping).
+//!
+//! One pass of [`remesh`] runs after advection each step, in this order: rupture of thin
+//! sheets and filaments; snap; split; collapse; quality (flips, then collapse of the worst
+//! edge, then flattening of what is still flat); cap triangles to segments; cleanup
+//! (maximality and duplicates). Every operation is local, edits go through
+//! [`editor::MeshEditor`], and particle attributes change only through the mutation path of
+//! [`crate::complex::mutation`], which also records each particle's parents.
+//!
+//! ```
+//! use furrow_core::mesh::{remesh, RemeshSettings};
+//! use furrow_core::scene::build::{add_tet_block, ShapeAttributes};
+//! use furrow_core::complex::Complex;
+//! use glam::DVec3;
+//!
+//! let mut c = Complex::default();
+//! let attr = ShapeAttributes { density: 1000.0, length_scale: 0.1, ..Default::default() };
+//! add_tet_block(&mut c, DVec3::ZERO, DVec3::splat(0.4), [4; 3], [false; 3], attr, &|_| true);
+//! // Stretch it to twice its length along x: edges grow past the split threshold.
+//! for x in c.particles.x.iter_mut() { x.x *= 2.0; }
+//! let mass = c.particles.total_mass();
+//! let (c, lineage, report) = remesh(c, &RemeshSettings::default());
+//! assert!(report.splits > 0);
+//! c.validate().unwrap();
+//! assert!((c.particles.total_mass() - mass).abs() <= 1e-12 * mass);
+//! assert_eq!(lineage.parents.len(), c.particles.len());
+//! ```
+
+pub mod cleanup;
+pub mod collapse_edge;
+pub mod editor;
+pub mod flip_tets;
+pub mod invariants;
+pub mod length_scale;
+pub mod quality;
+pub mod snap_vertices;
+pub mod spatial_hash;
+pub mod split_edge;
+pub mod transitions;
+
+use crate::complex::Complex;
+use crate::complex::mutation::Lineage;
+use collapse_edge::CollapseLimits;
+use editor::MeshEditor;
+
+/// Thresholds of the remesher (BRIEF §9.2; the paper gives none). Lengths are relative to
+/// the mean meshing length scale h̄ of the particles involved, thicknesses absolute.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RemeshSettings {
+    /// Split an edge longer than `c_split · h̄`.
+    pub c_split: f64,
+    /// Collapse an edge shorter than `c_coll · h̄`.
+    pub c_coll: f64,
+    /// Snap two non-adjacent boundary vertices closer than `c_snap · h̄`.
+    pub c_snap: f64,
+    /// A tet with smallest altitude below `c_flat · h̄` (or a triangle likewise) is flat.
+    pub c_flat: f64,
+    /// A segment shorter than `c_drop ·` its mean diameter becomes one droplet.
+    pub c_drop: f64,
+    /// A free triangle with mean thickness below this ruptures (m); 0 = never.
+    pub rupture_thickness: f64,
+    /// A free segment with mean diameter below this ruptures (m); 0 = never.
+    pub rupture_diameter: f64,
+    /// Quality floor (volume–length measure) for tets that collapses and snaps create.
+    pub min_quality: f64,
+    /// Tets below this quality are improved by flips and collapses.
+    pub improve_quality: f64,
+    /// No tet with a dihedral angle below this (degrees) survives a pass: it is flattened.
+    pub min_dihedral_deg: f64,
+    /// Whether vertex snapping is on.
+    pub snap: bool,
+}
+
+impl Default for RemeshSettings {
+    fn default() -> Self {
+        RemeshSettings {
+            c_split: 4.0 / 3.0,
+            c_coll: 0.5,
+            c_snap: 0.3,
+            c_flat: 0.15,
+            c_drop: 1.0,
+            rupture_thickness: 0.0,
+            rupture_diameter: 0.0,
+            min_quality: 0.1,
+            improve_quality: 0.2,
+            min_dihedral_deg: 1.0,
+            snap: true,
+        }
+    }
+}
+
+/// What one pass did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RemeshReport {
+    /// Edge splits.
+    pub splits: usize,
+    /// Edge collapses (length-driven and quality-driven).
+    pub collapses: usize,
+    /// Vertex snaps.
+    pub snaps: usize,
+    /// Tet flips (2–3 and 3–2).
+    pub flips: usize,
+    /// Tets turned into triangles.
+    pub tets_flattened: usize,
+    /// Cap triangles turned into segments.
+    pub triangles_thinned: usize,
+    /// Triangles removed by sheet rupture.
+    pub triangles_ruptured: usize,
+    /// Segments removed by filament rupture.
+    pub segments_ruptured: usize,
+    /// Segments collapsed into droplets.
+    pub droplets: usize,
+    /// Non-maximal, duplicate or degenerate triangles and segments removed.
+    pub cleaned: usize,
+}
+
+impl RemeshReport {
+    /// Whether the topology changed.
+    pub fn changed(&self) -> bool {
+        *self != RemeshReport::default()
+    }
+}
+
+/// Unique edges of the live elements with their lengths, sorted by (length, a, b).
+fn edges(ed: &MeshEditor) -> Vec<(f64, u32, u32)> {
+    let mut out: Vec<(f64, u32, u32)> = Vec::new();
+    let mut push = |a: u32, b: u32| {
+        let (a, b) = (a.min(b), a.max(b));
+        out.push((0.0, a, b));
+    };
+    let c = &ed.complex;
+    for (t, tt) in c.tets.iter().enumerate() {
+        if ed.tet_alive(t as u32) {
+            for i in 0..4 {
+                for j in i + 1..4 {
+                    push(tt[i], tt[j]);
+                }
+            }
+        }
+    }
+    for (f, ff) in c.tris.iter().enumerate() {
+        if ed.tri_alive(f as u32) {
+            for k in 0..3 {
+                push(ff[k], ff[(k + 1) % 3]);
+            }
+        }
+    }
+    for (s, ss) in c.segs.iter().enumerate() {
+        if ed.seg_alive(s as u32) {
+            push(ss[0], ss[1]);
+        }
+    }
+    out.sort_unstable_by_key(|e| (e.1, e.2));
+    out.dedup_by_key(|e| (e.1, e.2));
+    for e in out.iter_mut() {
+        e.0 = ed.edge(e.1, e.2).length();
+    }
+    out.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    out
+}
+
+/// Tries to collapse edge (a, b) in the preferred direction (the survivor is the boundary
+/// vertex, else the heavier, else the lower index), then the other.
+fn collapse_either(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimits) -> bool {
+    let key = |ed: &MeshEditor, v: u32| (ed.is_boundary_vertex(v), ed.complex.particles.mass[v as usize]);
+    let (ka, kb) = (key(ed, a), key(ed, b));
+    let b_survives = (kb.0, kb.1) > (ka.0, ka.1) || ((kb.0, kb.1) == (ka.0, ka.1) && b < a);
+    let (from, into) = if b_survives { (a, b) } else { (b, a) };
+    collapse_edge::try_collapse_edge(ed, from, into, lim)
+        || collapse_edge::try_collapse_edge(ed, into, from, lim)
+}
+
+/// One remeshing pass (see the module documentation). Returns the new complex, each new
+/// particle's parents in the old one, and what was done.
+pub fn remesh(complex: Complex, s: &RemeshSettings) -> (Complex, Lineage, RemeshReport) {
+    remesh_observed(complex, s, &mut |_, _| {})
+}
+
+/// [`remesh`], calling `after(editor, operation)` after every single operation (property
+/// tests check the invariants there).
+pub fn remesh_observed(
+    complex: Complex,
+    s: &RemeshSettings,
+    after: &mut dyn FnMut(&MeshEditor, &'static str),
+) -> (Complex, Lineage, RemeshReport) {
+    let mut ed = MeshEditor::new(complex);
+    let mut r = RemeshReport::default();
+    let lim = CollapseLimits {
+        c_split: s.c_split,
+        min_quality: s.min_quality,
+    };
+    let thickness = |ed: &MeshEditor, vs: &[u32]| {
+        vs.iter()
+            .map(|&v| ed.complex.particles.thickness[v as usize])
+            .sum::<f64>()
+            / vs.len() as f64
+    };
+
+    // 1. Rupture of sheets and filaments thinner than their thresholds; short thick
+    // segments become droplets.
+    if s.rupture_thickness > 0.0 {
+        for f in 0..ed.complex.tris.len() as u32 {
+            if ed.tri_alive(f) && thickness(&ed, &ed.complex.tris[f as usize]) < s.rupture_thickness {
+                transitions::rupture_triangle(&mut ed, f);
+                r.triangles_ruptured += 1;
+                after(&ed, "rupture triangle");
+            }
+        }
+    }
+    for sg in 0..ed.complex.segs.len() as u32 {
+        if !ed.seg_alive(sg) {
+            continue;
+        }
+        let [a, b] = ed.complex.segs[sg as usize];
+        let d = thickness(&ed, &[a, b]);
+        if s.rupture_diameter > 0.0 && d < s.rupture_diameter {
+            ed.remove_seg(sg);
+            r.segments_ruptured += 1;
+            after(&ed, "rupture segment");
+        } else if ed.edge(a, b).length() < s.c_drop * d
+            && collapse_either(&mut ed, a, b, &lim)
+        {
+            r.droplets += 1;
+            after(&ed, "droplet");
+        }
+    }
+
+    // 2. Snap.
+    if s.snap {
+        r.snaps += snap_vertices::snap_pass(&mut ed, s.c_snap, s.min_quality, after);
+    }
+
+    // 3. Split long edges, longest first.
+    for (len, a, b) in edges(&ed).into_iter().rev() {
+        let hbar = ed.mean_h(&[a, b]);
+        if len <= s.c_split * hbar {
+            break;
+        }
+        if !ed.is_dead(a) && !ed.is_dead(b) && ed.adjacent(a, b) {
+            split_edge::split_edge(&mut ed, a, b);
+            r.splits += 1;
+            after(&ed, "split");
+        }
+    }
+
+    // 4. Collapse short edges, shortest first.
+    for (_, a, b) in edges(&ed) {
+        if ed.is_dead(a) || ed.is_dead(b) || !ed.adjacent(a, b) {
+            continue;
+        }
+        let len = ed.edge(a, b).length();
+        if len >= s.c_coll * ed.mean_h(&[a, b]) {
+            continue;
+        }
+        if collapse_either(&mut ed, a, b, &lim) {
+            r.collapses += 1;
+            after(&ed, "collapse");
+        }
+    }
+
+    // 5. Quality: flips, then collapse of the shortest edge, then flatten what is still flat.
+    let n_tets = ed.complex.tets.len() as u32;
+    for t in 0..n_tets {
+        if !ed.tet_alive(t) || quality_of(&ed, t) >= s.improve_quality {
+            continue;
+        }
+        if flip_tets::improve_tet(&mut ed, t) {
+            r.flips += 1;
+            after(&ed, "flip");
+        }
+    }
+    for t in 0..ed.complex.tets.len() as u32 {
+        if !ed.tet_alive(t) || quality_of(&ed, t) >= s.min_quality {
+            continue;
+        }
+        let tt = ed.complex.tets[t as usize];
+        let mut es: Vec<(f64, u32, u32)> = Vec::new();
+        for i in 0..4 {
+            for j in i + 1..4 {
+                es.push((ed.edge(tt[i], tt[j]).length(), tt[i], tt[j]));
+            }
+        }
+        es.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+        let lim_q = CollapseLimits {
+            c_split: s.c_split,
+            min_quality: 0.0,
+        };
+        for (_, a, b) in es.into_iter().take(2) {
+            if collapse_either(&mut ed, a, b, &lim_q) {
+                r.collapses += 1;
+                after(&ed, "quality collapse");
+                break;
+            }
+        }
+    }
+    for t in 0..ed.complex.tets.len() as u32 {
+        if !ed.tet_alive(t) {
+            continue;
+        }
+        let tt = ed.complex.tets[t as usize];
+        let x0 = ed.x(tt[0]);
+        let p = tt.map(|v| x0 + ed.edge(tt[0], v));
+        // A flat tet with two or more boundary faces is where the volume itself has become
+        // thin: it turns into sheet. Elsewhere only the hopeless ones go (what flips and
+        // collapses could not fix), since their faces are shared and deleting them loses
+        // their (tiny) volume.
+        let boundary_faces = || {
+            (0..4)
+                .filter(|&k| {
+                    let f: Vec<u32> = (0..4).filter(|&m| m != k).map(|m| tt[m]).collect();
+                    ed.face_tet_count(f[0], f[1], f[2]) == 1
+                })
+                .count()
+        };
+        let flat = quality::tet_min_dihedral_deg(p) < s.min_dihedral_deg
+            || (quality::tet_min_altitude(p) < s.c_flat * ed.mean_h(&tt) && boundary_faces() >= 2);
+        if flat {
+            transitions::flatten_tet(&mut ed, t);
+            r.tets_flattened += 1;
+            after(&ed, "flatten tet");
+        }
+    }
+
+    // 6. Cap triangles (small altitude, no short edge) become segments.
+    for f in 0..ed.complex.tris.len() as u32 {
+        if !ed.tri_alive(f) {
+            continue;
+        }
+        let ff = ed.complex.tris[f as usize];
+        let x0 = ed.x(ff[0]);
+        let p = ff.map(|v| x0 + ed.edge(ff[0], v));
+        let hbar = ed.mean_h(&ff);
+        let shortest = (0..3)
+            .map(|k| (p[(k + 1) % 3] - p[k]).length())
+            .fold(f64::INFINITY, f64::min);
+        if quality::tri_min_altitude(p) < s.c_flat * hbar && shortest >= s.c_coll * hbar {
+            transitions::thin_triangle(&mut ed, f);
+            r.triangles_thinned += 1;
+            after(&ed, "thin triangle");
+        }
+    }
+
+    // 7. Maximality and uniqueness.
+    let cl = cleanup::cleanup(&mut ed);
+    r.cleaned = cl.triangles + cl.segments;
+    after(&ed, "cleanup");
+    let (c, lineage) = ed.finish();
+    (c, lineage, r)
+}
+
+fn quality_of(ed: &MeshEditor, t: u32) -> f64 {
+    let tt = ed.complex.tets[t as usize];
+    let x0 = ed.x(tt[0]);
+    quality::tet_quality(tt.map(|v| x0 + ed.edge(tt[0], v)))
+}

@@ -1,0 +1,103 @@
+//! Boundary-vertex snap (paper §8, after Da et al. 2014; BRIEF §9.2 step 1): two
+//! non-neighbouring boundary or codimensional vertices closer than `c_snap · h̄` become one
+//! vertex, which glues elements across codimensions: a droplet is reabsorbed, a filament end
+//! rejoins the sheet or volume it touches, two sheets that meet share a vertex.
+//!
+//! The merged particle takes the mass sum and mass-weighted momentum (exact) and sits at the
+//! mass-weighted position, or at one of the two positions if the mean would invert or spoil a
+//! tet. A snap that would duplicate a tet is refused; duplicate or no-longer-maximal triangles
+//! and segments it creates are removed by the cleanup that follows.
+
+use glam::DVec3;
+
+use super::editor::MeshEditor;
+use super::quality::tet_quality;
+use super::spatial_hash::close_pairs;
+
+/// Snaps every close non-adjacent boundary pair (greedily, closest first; a particle snaps
+/// at most once per pass). Returns the number of snaps.
+pub fn snap_pass(
+    ed: &mut MeshEditor,
+    c_snap: f64,
+    min_quality: f64,
+    after: &mut dyn FnMut(&MeshEditor, &'static str),
+) -> usize {
+    let n = ed.len() as u32;
+    let ids: Vec<u32> = (0..n)
+        .filter(|&i| !ed.is_dead(i) && ed.is_boundary_vertex(i))
+        .collect();
+    let hmax = ids
+        .iter()
+        .map(|&i| ed.complex.particles.length_scale[i as usize])
+        .fold(0.0, f64::max);
+    let pairs = close_pairs(&ed.complex.domain, &ids, &ed.complex.particles.x, c_snap * hmax);
+    let mut touched = vec![false; n as usize];
+    let mut count = 0;
+    for (d, i, j) in pairs {
+        if touched[i as usize] || touched[j as usize] {
+            continue;
+        }
+        let hbar = ed.mean_h(&[i, j]);
+        if d >= c_snap * hbar || ed.adjacent(i, j) {
+            continue;
+        }
+        if try_snap(ed, i, j, min_quality) {
+            touched[i as usize] = true;
+            touched[j as usize] = true;
+            count += 1;
+            after(ed, "snap");
+        }
+    }
+    count
+}
+
+/// Tries to merge `j` into `i`; returns whether it happened.
+pub fn try_snap(ed: &mut MeshEditor, i: u32, j: u32, min_quality: f64) -> bool {
+    let p = &ed.complex.particles;
+    let (mi, mj) = (p.mass[i as usize], p.mass[j as usize]);
+    let xi = ed.x(i);
+    let e = ed.edge(i, j);
+    // Duplicate tets would fold two volumes onto each other.
+    for &t in ed.tets_of(j) {
+        let tt = ed.complex.tets[t as usize];
+        if ed.has_tet(tt.map(|v| if v == j { i } else { v })) {
+            return false;
+        }
+    }
+    // No face may end up in more than two tets (that would overlap two volumes).
+    for &t in ed.tets_of(j) {
+        let tt = ed.complex.tets[t as usize];
+        let o: Vec<u32> = tt.iter().copied().filter(|&v| v != j).collect();
+        for k in 0..3 {
+            let (c, d) = (o[k], o[(k + 1) % 3]);
+            if ed.face_tet_count(i, c, d) + ed.face_tet_count(j, c, d) > 2 {
+                return false;
+            }
+        }
+    }
+    let candidates = [xi + (mj / (mi + mj)) * e, xi, xi + e];
+    let valid = |ed: &MeshEditor, x: DVec3| -> bool {
+        for &t in ed.tets_of(i).iter().chain(ed.tets_of(j)) {
+            let tt = ed.complex.tets[t as usize];
+            let before = tet_quality(tt.map(|v| xi + ed.edge(i, v)));
+            let after = tet_quality(tt.map(|v| {
+                if v == i || v == j {
+                    x
+                } else {
+                    xi + ed.edge(i, v)
+                }
+            }));
+            if !(after > 0.0) || after < min_quality.min(before) {
+                return false;
+            }
+        }
+        true
+    };
+    let Some(x) = candidates.into_iter().find(|&x| valid(ed, x)) else {
+        return false;
+    };
+    ed.replace_vertex(j, i);
+    ed.absorb(i, j, x);
+    ed.tidy_around(i);
+    true
+}
