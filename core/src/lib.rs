@@ -45,5 +45,6 @@ pub mod output;
 pub mod rheology;
 pub mod scene;
 pub mod solve;
+pub mod source;
 pub mod step;
 pub mod verify;
