@@ -4,6 +4,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
+use furrow_core::output::lineage::lineage_json;
 use furrow_core::output::{FrameStats, write_atomic, write_vtk};
 use furrow_core::scene::Scene;
 use furrow_core::scene::spec::DEMO_SCENE;
@@ -36,6 +37,8 @@ pub fn run(
     let interval = scene.simulation.frame_interval;
     let n_frames = (duration / interval - 1e-9).ceil() as usize;
     let mut lines = String::new();
+    let tracks_lineage = sim.settings.remesh.is_some() || !sim.sources.is_empty();
+    let mut previous_particles = sim.complex.particles.len();
     let stats_path = out.join("stats.jsonl");
     let mut emit = |sim: &mut furrow_core::step::Simulation, frame: usize| -> Result<FrameStats> {
         let volume = sim.volume()?;
@@ -48,6 +51,14 @@ pub fn run(
             let p = out.join(format!("frame_{frame:05}.vtk"));
             write_vtk(sim, &p).with_context(|| format!("cannot write {}", p.display()))?;
         }
+        let lineage = sim.take_lineage();
+        if tracks_lineage && frame > 0 {
+            let p = out.join(format!("parents_{frame:05}.json"));
+            let text = lineage_json(frame, previous_particles, &lineage);
+            write_atomic(&p, text.as_bytes())
+                .with_context(|| format!("cannot write {}", p.display()))?;
+        }
+        previous_particles = sim.complex.particles.len();
         Ok(stats)
     };
     sim.evaluate_rheology()?;

@@ -93,7 +93,7 @@ impl Default for RemeshSettings {
 }
 
 /// What one pass did.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct RemeshReport {
     /// Edge splits.
     pub splits: usize,
@@ -115,6 +115,21 @@ pub struct RemeshReport {
     pub droplets: usize,
     /// Non-maximal, duplicate or degenerate triangles and segments removed.
     pub cleaned: usize,
+}
+
+impl std::ops::AddAssign for RemeshReport {
+    fn add_assign(&mut self, r: RemeshReport) {
+        self.splits += r.splits;
+        self.collapses += r.collapses;
+        self.snaps += r.snaps;
+        self.flips += r.flips;
+        self.tets_flattened += r.tets_flattened;
+        self.triangles_thinned += r.triangles_thinned;
+        self.triangles_ruptured += r.triangles_ruptured;
+        self.segments_ruptured += r.segments_ruptured;
+        self.droplets += r.droplets;
+        self.cleaned += r.cleaned;
+    }
 }
 
 impl RemeshReport {

@@ -1,6 +1,8 @@
-//! Output: VTK frames that ParaView opens, per-frame statistics, atomic file writes.
+//! Output: VTK frames that ParaView opens, per-frame statistics, particle parents, atomic
+//! file writes.
 
 pub mod atomic;
+pub mod lineage;
 pub mod stats;
 pub mod vtk;
 

@@ -27,6 +27,13 @@ pub struct FrameStats {
     pub points: usize,
     /// Total mass (kg).
     pub mass: f64,
+    /// Mass the sources have emitted so far (kg).
+    pub emitted_mass: f64,
+    /// |mass − (initial mass + emitted)| / (initial mass + emitted): 0 up to rounding, since
+    /// remeshing and emission move mass exactly.
+    pub mass_error: f64,
+    /// Remeshing operations since the previous frame.
+    pub remesh: crate::mesh::RemeshReport,
     /// Total control volume Σ W_n (m³).
     pub volume: f64,
     /// Kinetic energy (J).
@@ -67,6 +74,12 @@ impl FrameStats {
             segments,
             points,
             mass: sim.complex.particles.total_mass(),
+            emitted_mass: sim.emitted_mass,
+            mass_error: {
+                let expect = sim.initial_mass + sim.emitted_mass;
+                (sim.complex.particles.total_mass() - expect).abs() / expect.max(f64::MIN_POSITIVE)
+            },
+            remesh: sim.take_remesh_report(),
             volume,
             kinetic_energy: sim.complex.particles.kinetic_energy(),
             stage_seconds,

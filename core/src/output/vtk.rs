@@ -1,7 +1,8 @@
 //! Legacy-VTK unstructured grids (ParaView, VisIt): tets, free triangles, free segments and
 //! droplets as cells, with per-particle codimension, thickness, viscosity, shear rate,
 //! velocity and temperature, and per-cell codimension (0 tet, 1 triangle, 2 segment,
-//! 3 point) for colouring by codimension.
+//! 3 point) with the paper's colours (green tets, blue triangles, red segments, white
+//! droplets) for colouring by codimension.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -61,6 +62,19 @@ pub fn vtk_string(sim: &Simulation) -> String {
     ] {
         for _ in 0..k {
             let _ = writeln!(s, "{cd}");
+        }
+    }
+    // The paper's colours for codimensions (Figure 3): green tets, blue triangles, red
+    // segments; droplets white.
+    let _ = writeln!(s, "COLOR_SCALARS codimension_color 3");
+    for (k, rgb) in [
+        (c.tets.len(), "0 1 0"),
+        (c.tris.len(), "0 0 1"),
+        (c.segs.len(), "1 0 0"),
+        (points.len(), "1 1 1"),
+    ] {
+        for _ in 0..k {
+            let _ = writeln!(s, "{rgb}");
         }
     }
     let _ = writeln!(s, "POINT_DATA {n}");

@@ -271,6 +271,12 @@ pub struct Scene {
     /// `[[solids]]`.
     #[serde(default)]
     pub solids: Vec<SolidSpec>,
+    /// `[remesh]` (adaptive meshing; absent = fixed topology).
+    #[serde(default)]
+    pub remesh: Option<super::remesh_spec::RemeshSpec>,
+    /// `[[sources]]` (fluid emitters).
+    #[serde(default)]
+    pub sources: Vec<super::remesh_spec::SourceSpec>,
     /// Where the scene came from (for messages).
     #[serde(skip)]
     pub file: String,
@@ -278,6 +284,11 @@ pub struct Scene {
     #[serde(skip)]
     pub warnings: Vec<String>,
 }
+
+/// Default meshing length scale of a tet lattice shape, in lattice cells: the Kuhn lattice's
+/// longest edge (the cube diagonal, √3 cells) then sits just under the default split
+/// threshold (4/3 · 1.3 = 1.733) and its shortest (1 cell) above the collapse threshold.
+pub const LATTICE_H: f64 = 1.3;
 
 /// The demo scene compiled into the binary (`assets/scenes/demo.toml`).
 pub const DEMO_SCENE: &str = include_str!("../../../assets/scenes/demo.toml");
@@ -545,8 +556,8 @@ impl Scene {
             ..Default::default()
         };
         let shapes = self.shapes.clone();
-        if shapes.is_empty() {
-            return Err(self.invalid("shapes", "the scene has no shapes"));
+        if shapes.is_empty() && self.sources.is_empty() {
+            return Err(self.invalid("shapes", "the scene has no shapes and no sources"));
         }
         for (k, sh) in shapes.iter().enumerate() {
             self.add_shape(&mut complex, &materials, k, sh)?;
@@ -555,6 +566,32 @@ impl Scene {
             .validate()
             .map_err(|e| self.invalid("shapes", e.to_string()))?;
         let solids = self.solids()?;
+        let mut sources = Vec::new();
+        for (k, src) in self.sources.iter().enumerate() {
+            sources.push(src.build(&self.file, k, &materials)?);
+        }
+        // Base meshing length scale per material: the smallest h its shapes were built with,
+        // or its sources' spacing.
+        let mut base = vec![f64::INFINITY; materials.len()];
+        for i in 0..complex.particles.len() {
+            let m = complex.particles.material[i] as usize;
+            base[m] = base[m].min(complex.particles.length_scale[i]);
+        }
+        for src in &sources {
+            let m = src.material as usize;
+            base[m] = base[m].min(src.spacing);
+        }
+        let remesh = match &self.remesh {
+            Some(spec) => spec.build(&self.file, base)?,
+            None => None,
+        };
+        let margin_h = complex
+            .particles
+            .length_scale
+            .iter()
+            .copied()
+            .chain(sources.iter().map(|s| s.spacing))
+            .fold(f64::INFINITY, f64::min);
         let settings = Settings {
             gravity: v3(s.gravity),
             cfl: s.cfl,
@@ -571,17 +608,12 @@ impl Scene {
             volume_correction: s.volume_correction,
             preconditioner_reuse: s.preconditioner_reuse,
             contact: ContactSettings {
-                margin: s.contact_margin.unwrap_or_else(|| {
-                    1e-3 * complex
-                        .particles
-                        .length_scale
-                        .iter()
-                        .copied()
-                        .fold(f64::INFINITY, f64::min)
-                }),
+                margin: s.contact_margin.unwrap_or(1e-3 * margin_h),
                 mu_ref: s.friction_reference_viscosity,
                 max_friction: s.max_friction,
             },
+            remesh: remesh.as_ref().map(|r| r.0),
+            length_scale: remesh.map(|r| r.1),
         };
         settings.contact.validate().map_err(|e| {
             let key = match &e {
@@ -595,7 +627,7 @@ impl Scene {
             };
             self.invalid(key, e.to_string())
         })?;
-        Ok(Simulation::new(complex, materials, solids, settings))
+        Ok(Simulation::new(complex, materials, solids, settings).with_sources(sources))
     }
 
     fn add_shape(
@@ -659,7 +691,7 @@ impl Scene {
                 let n = cells_n(3)?;
                 let cells = [n[0], n[1], n[2]];
                 let h = (max - min) / DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
-                attr.length_scale = sh.length_scale.unwrap_or(h.min_element());
+                attr.length_scale = sh.length_scale.unwrap_or(LATTICE_H * h.min_element());
                 let period = c.domain.period;
                 let periodic = [0, 1, 2].map(|a| {
                     period[a] > 0.0 && ((max[a] - min[a]) - period[a]).abs() < 1e-9 * period[a]
@@ -670,14 +702,14 @@ impl Scene {
                 let center = need("center", sh.center)?;
                 let r = self.positive(&format!("{key}.radius"), sh.radius.unwrap_or(-1.0))?;
                 let n = cells_n(1)?[0];
-                attr.length_scale = sh.length_scale.unwrap_or(2.0 * r / n as f64);
+                attr.length_scale = sh.length_scale.unwrap_or(LATTICE_H * 2.0 * r / n as f64);
                 build::add_tet_ball(c, center, r, n, attr);
             }
             "dome" => {
                 let center = need("center", sh.center)?;
                 let r = self.positive(&format!("{key}.radius"), sh.radius.unwrap_or(-1.0))?;
                 let n = cells_n(1)?[0];
-                attr.length_scale = sh.length_scale.unwrap_or(2.0 * r / n as f64);
+                attr.length_scale = sh.length_scale.unwrap_or(LATTICE_H * 2.0 * r / n as f64);
                 build::add_tet_dome(c, center, r, n, attr);
             }
             "sheet" => {

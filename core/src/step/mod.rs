@@ -15,7 +15,11 @@ use glam::DVec3;
 
 use crate::complex::volumes::ElementGeometry;
 use crate::complex::{Complex, ControlVolumes, DofMap, Incidence};
+use crate::complex::mutation::{Lineage, Parents};
 use crate::contact::{self, ContactSettings, Solid};
+use crate::mesh::length_scale::LengthScaleRules;
+use crate::mesh::{RemeshReport, RemeshSettings};
+use crate::source::Source;
 use crate::ops::gradient::GradientKind;
 use crate::ops::{ParticleGradient, Transfer};
 use crate::rheology::Material;
@@ -71,6 +75,10 @@ pub struct Settings {
     /// Fraction of each tet particle's volume error (W_n − m/ρ) the projection removes per
     /// step (0 = off, 1 = all).
     pub volume_correction: f64,
+    /// Adaptive remeshing after advection (paper §8); `None` keeps the topology fixed.
+    pub remesh: Option<RemeshSettings>,
+    /// Meshing length scale rules applied before each remesh (`None` keeps each particle's h).
+    pub length_scale: Option<LengthScaleRules>,
 }
 
 /// A failure that stops the run, naming the step and the stage.
@@ -189,12 +197,50 @@ pub struct Simulation {
     pub stage_times: StageTimes,
     /// Solver statistics since the last `take_solve_stats`.
     pub solve_stats: SolveStats,
+    /// Fluid sources (emitters); they add particles and elements after advection.
+    pub sources: Vec<Source>,
+    /// Mass emitted by the sources so far (kg).
+    pub emitted_mass: f64,
+    /// Mass at the start (kg).
+    pub initial_mass: f64,
+    /// Parents of every current particle in terms of the particles at the last
+    /// [`Simulation::take_lineage`] (new source particles have no parents).
+    pub lineage: Lineage,
+    /// Remeshing operations since the last [`Simulation::take_remesh_report`].
+    pub remesh_report: RemeshReport,
     topology: Topology,
     warm_pressure: Vec<f64>,
     warm: viscosity::WarmStarts,
     direct: solver::DirectCache,
     /// Preconditioners kept for reuse, per stage: (stage, preconditioner, times reused).
     precond_cache: Vec<(&'static str, crate::solve::SharedPreconditioner, u32)>,
+}
+
+/// Which stages a scene needs, from its materials, solids and elements.
+fn plan_for(
+    complex: &Complex,
+    materials: &[Material],
+    solids: &[Solid],
+    has_sources: bool,
+) -> StagePlan {
+    let mut used = vec![has_sources; materials.len()];
+    for &m in &complex.particles.material {
+        if let Some(x) = used.get_mut(m as usize) {
+            *x = true;
+        }
+    }
+    let any = |f: &dyn Fn(&Material) -> bool| materials.iter().zip(&used).any(|(m, &u)| u && f(m));
+    let has_elements = has_sources
+        || !complex.tets.is_empty()
+        || !complex.tris.is_empty()
+        || !complex.segs.is_empty();
+    StagePlan {
+        viscosity: has_elements
+            && any(&|m| m.viscosity(0.0, 0.0) > 0.0 || m.viscosity(1e3, 0.0) > 0.0),
+        heat: has_elements && any(&|m| m.conductivity > 0.0),
+        contact: !solids.is_empty(),
+        pressure: has_elements,
+    }
 }
 
 impl Frame {
@@ -240,31 +286,13 @@ impl Simulation {
         solids: Vec<Solid>,
         settings: Settings,
     ) -> Self {
-        let used: Vec<bool> = {
-            let mut u = vec![false; materials.len()];
-            for &m in &complex.particles.material {
-                if let Some(x) = u.get_mut(m as usize) {
-                    *x = true;
-                }
-            }
-            u
-        };
-        let any =
-            |f: &dyn Fn(&Material) -> bool| materials.iter().zip(&used).any(|(m, &u)| u && f(m));
-        let has_elements =
-            !complex.tets.is_empty() || !complex.tris.is_empty() || !complex.segs.is_empty();
-        let plan = StagePlan {
-            viscosity: has_elements
-                && any(&|m| m.viscosity(0.0, 0.0) > 0.0 || m.viscosity(1e3, 0.0) > 0.0),
-            heat: has_elements && any(&|m| m.conductivity > 0.0),
-            contact: !solids.is_empty(),
-            pressure: has_elements,
-        };
+        let plan = plan_for(&complex, &materials, &solids, false);
         let n = complex.particles.len();
         let topology = Topology {
             incidence: Incidence::new(&complex),
             dofs: DofMap::default(),
         };
+        let initial_mass = complex.particles.total_mass();
         let mut sim = Simulation {
             complex,
             materials,
@@ -279,6 +307,11 @@ impl Simulation {
             contact: vec![ContactState::Free; n],
             stage_times: StageTimes::default(),
             solve_stats: SolveStats::default(),
+            sources: Vec::new(),
+            emitted_mass: 0.0,
+            initial_mass,
+            lineage: Lineage::identity(n),
+            remesh_report: RemeshReport::default(),
             topology,
             warm_pressure: Vec::new(),
             warm: viscosity::WarmStarts::default(),
@@ -292,6 +325,117 @@ impl Simulation {
     /// The current topology structures.
     pub fn topology(&self) -> &Topology {
         &self.topology
+    }
+
+    /// Adds fluid sources; the stage plan then includes what their fluid needs.
+    pub fn with_sources(mut self, sources: Vec<Source>) -> Self {
+        self.sources = sources;
+        self.plan = plan_for(
+            &self.complex,
+            &self.materials,
+            &self.solids,
+            !self.sources.is_empty(),
+        );
+        self
+    }
+
+    /// The lineage since the last call (and restarts it): every particle's parents among
+    /// the particles of that earlier moment, for the post-process recolouring of paper §9.
+    pub fn take_lineage(&mut self) -> Lineage {
+        let n = self.complex.particles.len();
+        std::mem::replace(&mut self.lineage, Lineage::identity(n))
+    }
+
+    /// The remeshing operations since the last call.
+    pub fn take_remesh_report(&mut self) -> RemeshReport {
+        std::mem::take(&mut self.remesh_report)
+    }
+
+    /// Stage 'remesh': sources emit, length scales follow the rules, one remeshing pass;
+    /// then the per-particle caches follow the lineage and the topology is rebuilt.
+    fn remesh_stage(&mut self, t0: f64) -> Result<(), StepError> {
+        let mut changed = false;
+        let n0 = self.complex.particles.len();
+        for src in &mut self.sources {
+            let rep = src.emit(&mut self.complex, t0, self.time);
+            self.emitted_mass += rep.mass;
+            changed |= rep.particles > 0 || rep.tets + rep.tris + rep.segs > 0;
+        }
+        let n1 = self.complex.particles.len();
+        // New source particles have no parents; caches grow with neutral values.
+        self.lineage.parents.extend((n0..n1).map(|_| Parents::Mixed(Vec::new())));
+        self.viscosity.resize(n1, 0.0);
+        self.shear_rate.resize(n1, 0.0);
+        if changed {
+            self.topology.incidence = Incidence::new(&self.complex);
+        }
+        if let Some(rs) = self.settings.remesh {
+            if let Some(rules) = &self.settings.length_scale {
+                rules.apply(
+                    &mut self.complex,
+                    &self.topology.incidence,
+                    &self.solids,
+                    self.time,
+                );
+            }
+            let complex = std::mem::take(&mut self.complex);
+            let (complex, lin, rep) = crate::mesh::remesh(complex, &rs);
+            self.complex = complex;
+            self.remesh_report += rep;
+            if rep.changed() {
+                changed = true;
+                self.follow(&lin);
+                for src in &mut self.sources {
+                    let moved = src.last_layer().iter().any(|&i| {
+                        !lin.parents.iter().any(|p| *p == Parents::Itself(i))
+                    });
+                    if moved {
+                        src.detach();
+                    } else {
+                        let mut map = vec![u32::MAX; n1];
+                        for (k, p) in lin.parents.iter().enumerate() {
+                            if let Parents::Itself(i) = p {
+                                map[*i as usize] = k as u32;
+                            }
+                        }
+                        src.remap(&map);
+                    }
+                }
+                self.lineage = lin.compose(&self.lineage);
+            }
+        }
+        if changed {
+            let n = self.complex.particles.len();
+            self.contact.resize(n, ContactState::Free);
+            self.topology.incidence = Incidence::new(&self.complex);
+            self.topology.dofs = DofMap::new(&self.complex, &self.topology.incidence);
+            if let Err(e) = self.complex.validate() {
+                return Err(StepError::Geometry {
+                    step: self.step_index,
+                    time: self.time,
+                    stage: "remesh",
+                    what: e.to_string(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Carries the per-particle caches through a remesh: mass-weighted blends of the
+    /// parents' values; contact states restart free (the contact stage sets them).
+    fn follow(&mut self, lin: &Lineage) {
+        let blend = |old: &[f64]| -> Vec<f64> {
+            lin.parents
+                .iter()
+                .map(|p| match p {
+                    Parents::Itself(i) => old[*i as usize],
+                    Parents::Mixed(v) => v.iter().map(|&(i, w)| w * old[i as usize]).sum(),
+                })
+                .collect()
+        };
+        self.viscosity = blend(&self.viscosity);
+        self.shear_rate = blend(&self.shear_rate);
+        self.contact = vec![ContactState::Free; lin.parents.len()];
     }
 
     /// Evaluates the rheology (shear rate and viscosity per particle) from the current
@@ -361,8 +505,15 @@ impl Simulation {
         {
             *x = domain.wrap(*x + dt * *v);
         }
+        let t0 = self.time;
         self.time += dt;
         lap(&mut self.stage_times, "advect");
+
+        // 1b. Sources and remeshing (topology changes here only).
+        if self.settings.remesh.is_some() || !self.sources.is_empty() {
+            self.remesh_stage(t0)?;
+            lap(&mut self.stage_times, "remesh");
+        }
 
         // 2. Thickness update on the fixed topology, then the shared operators.
         let frame = self.measure()?;

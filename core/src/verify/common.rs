@@ -32,6 +32,8 @@ pub fn settings(max_dt: f64) -> Settings {
             mu_ref: 1.0,
             max_friction: 1e9,
         },
+        remesh: None,
+        length_scale: None,
     }
 }
 

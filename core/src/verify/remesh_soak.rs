@@ -96,7 +96,7 @@ pub fn run_soak(cells: usize, steps: usize, seed: u64) -> SoakRun {
         t += dt;
         let (next, _lineage, rep) = remesh(c, &settings);
         c = next;
-        add_ops(&mut run.ops, &rep);
+        run.ops += rep;
         if let Err(e) = check_complex(&c) {
             run.fault = Some(format!("step {step}: {e}"));
             return run;
@@ -118,19 +118,6 @@ pub fn run_soak(cells: usize, steps: usize, seed: u64) -> SoakRun {
     let (_, nt, nf, ns, np) = c.counts(&inc);
     run.counts = (nt, nf, ns, np);
     run
-}
-
-fn add_ops(total: &mut RemeshReport, r: &RemeshReport) {
-    total.splits += r.splits;
-    total.collapses += r.collapses;
-    total.snaps += r.snaps;
-    total.flips += r.flips;
-    total.tets_flattened += r.tets_flattened;
-    total.triangles_thinned += r.triangles_thinned;
-    total.triangles_ruptured += r.triangles_ruptured;
-    total.segments_ruptured += r.segments_ruptured;
-    total.droplets += r.droplets;
-    total.cleaned += r.cleaned;
 }
 
 /// The `remesh-soak` case: full = 20k particles for 10,000 steps; quick = 2.4k for 400.
