@@ -289,11 +289,13 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
     for (v, density) in ring {
         let target = density * ed.control_volume(v);
         let m = ed.complex.particles.mass[v as usize];
+        // At most a quarter of either side's mass moves, so no particle is drained (a
+        // neighbour whose control volume nearly vanished keeps most of its mass).
         if target < m {
-            ed.transfer(v, b, m - target);
+            ed.transfer(v, b, (m - target).min(0.25 * m));
         } else {
             let spare = ed.complex.particles.mass[b as usize];
-            ed.transfer(b, v, (target - m).min(0.5 * spare));
+            ed.transfer(b, v, (target - m).min(0.25 * spare));
         }
     }
     true

@@ -36,6 +36,9 @@ pub struct FrameStats {
     pub remesh: crate::mesh::RemeshReport,
     /// Total control volume Σ W_n (m³).
     pub volume: f64,
+    /// The volume the mass should occupy, Σ m/ρ (m³); `volume` drifts from it only by the
+    /// discretisation (compression the projection has not removed, remeshing).
+    pub mass_volume: f64,
     /// Kinetic energy (J).
     pub kinetic_energy: f64,
     /// Wall-clock seconds per stage since the previous frame.
@@ -81,6 +84,10 @@ impl FrameStats {
             },
             remesh: sim.take_remesh_report(),
             volume,
+            mass_volume: {
+                let p = &sim.complex.particles;
+                p.mass.iter().zip(&p.density).map(|(m, r)| m / r).sum()
+            },
             kinetic_energy: sim.complex.particles.kinetic_energy(),
             stage_seconds,
             solver_iterations,

@@ -79,9 +79,12 @@ pub struct SimulationSpec {
     /// Largest friction coefficient.
     #[serde(default = "d_max_friction")]
     pub max_friction: f64,
-    /// Fraction of each particle's volume error the projection removes per step.
-    #[serde(default = "d_volume_correction")]
-    pub volume_correction: f64,
+    /// Fraction of each particle's volume error the projection removes per step. Default 1
+    /// on a fixed topology, 0 with `[remesh]`: remeshing moves mass between particles, and
+    /// correcting those per-particle density jumps impulsively was measured unstable (the
+    /// demo blows up within 40 steps at any fraction from 0.1 to 1).
+    #[serde(default)]
+    pub volume_correction: Option<f64>,
     /// Contact margin (m): a particle closer than this to a solid is in contact. Default:
     /// 1e-3 × the smallest meshing length scale.
     pub contact_margin: Option<f64>,
@@ -120,9 +123,6 @@ fn d_min_thickness() -> f64 {
     1e-7
 }
 fn d_mu_ref() -> f64 {
-    1.0
-}
-fn d_volume_correction() -> f64 {
     1.0
 }
 fn d_max_friction() -> f64 {
@@ -501,10 +501,13 @@ impl Scene {
                 format!("must be ≥ 0 m, got {}", s.min_thickness),
             ));
         }
-        if !(0.0..=1.0).contains(&s.volume_correction) {
+        let volume_correction = s
+            .volume_correction
+            .unwrap_or(if self.remesh.as_ref().is_some_and(|r| r.enabled) { 0.0 } else { 1.0 });
+        if !(0.0..=1.0).contains(&volume_correction) {
             return Err(self.invalid(
                 "simulation.volume_correction",
-                format!("must lie in [0, 1], got {}", s.volume_correction),
+                format!("must lie in [0, 1], got {volume_correction}"),
             ));
         }
         if s.duration / s.frame_interval > 1e6 {
@@ -605,7 +608,7 @@ impl Scene {
             },
             solver_path,
             min_thickness: s.min_thickness,
-            volume_correction: s.volume_correction,
+            volume_correction,
             preconditioner_reuse: s.preconditioner_reuse,
             contact: ContactSettings {
                 margin: s.contact_margin.unwrap_or(1e-3 * margin_h),

@@ -46,6 +46,18 @@ pub fn run_huppert(
     t_factor: f64,
     cfl: Option<f64>,
 ) -> Result<HuppertRun, String> {
+    run_huppert_with(cells, layers, t_factor, cfl, None)
+}
+
+/// [`run_huppert`] with adaptive remeshing (`huppert-remeshed`): the run is not stopped by
+/// tet quality, since the remesher keeps it.
+pub fn run_huppert_with(
+    cells: usize,
+    layers: usize,
+    t_factor: f64,
+    cfl: Option<f64>,
+    remesh: Option<crate::mesh::RemeshSettings>,
+) -> Result<HuppertRun, String> {
     let r0 = 0.02;
     let h0 = 2e-3;
     let v_target = 3.0 * std::f64::consts::PI * r0 * r0 * h0 / 4.0;
@@ -64,7 +76,7 @@ pub fn run_huppert(
         layers,
         &profile,
         clamp * h0,
-        attr(RHO, dx),
+        attr(RHO, crate::scene::spec::LATTICE_H * dx),
     );
     let mut m = newtonian(MU, RHO, 0.0);
     m.friction = 1e6;
@@ -77,6 +89,10 @@ pub fn run_huppert(
     s.contact.margin = 1e-6 * dx;
     s.contact.mu_ref = 1e-3;
     s.solver.relative_tolerance = 1e-9;
+    s.remesh = remesh;
+    if remesh.is_some() {
+        s.volume_correction = 0.0;
+    }
     let mut sim = common::simulation(c, m, vec![canvas()], s);
     let volume = sim.volume().map_err(|e| e.to_string())?;
     let v0 = volume;
@@ -111,9 +127,11 @@ pub fn run_huppert(
                 .map(|x| (x.x * x.x + x.y * x.y).sqrt())
                 .fold(0.0, f64::max),
         );
-        quality = (0..sim.complex.tets.len())
-            .map(|t| sim.complex.tet_signed_volume(t) / vol_init[t])
-            .fold(f64::INFINITY, f64::min);
+        if remesh.is_none() {
+            quality = (0..sim.complex.tets.len())
+                .map(|t| sim.complex.tet_signed_volume(t) / vol_init[t])
+                .fold(f64::INFINITY, f64::min);
+        }
     }
     let figures = super::common::RunFigures::collect(&sim, clock.elapsed().as_secs_f64());
     let samples = ts.len();

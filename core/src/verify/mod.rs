@@ -6,7 +6,9 @@ pub mod common;
 pub mod film;
 pub mod heat;
 pub mod huppert;
+pub mod pour_codims;
 pub mod profile;
+pub mod remesh_invariants;
 pub mod remesh_soak;
 pub mod rest;
 pub mod smooth_field;
@@ -106,6 +108,18 @@ pub const CASES: &[Case] = &[
     Case {
         name: "conservation",
         run: rest::conservation,
+    },
+    Case {
+        name: "remesh-invariants",
+        run: remesh_invariants::case,
+    },
+    Case {
+        name: "remesh-soak",
+        run: remesh_soak::case,
+    },
+    Case {
+        name: "pour-codims",
+        run: pour_codims::case,
     },
 ];
 

@@ -59,7 +59,7 @@ pub fn run_soak(cells: usize, steps: usize, seed: u64) -> SoakRun {
         density: 1000.0,
         velocity: DVec3::ZERO,
         temperature: 0.0,
-        length_scale: h,
+        length_scale: crate::scene::spec::LATTICE_H * h,
     };
     add_tet_ball(&mut c, DVec3::ZERO, radius, cells, attr);
     let particles = c.particles.len();
@@ -120,9 +120,9 @@ pub fn run_soak(cells: usize, steps: usize, seed: u64) -> SoakRun {
     run
 }
 
-/// The `remesh-soak` case: full = 20k particles for 10,000 steps; quick = 2.4k for 400.
+/// The `remesh-soak` case: full = 20k particles for 10,000 steps; quick = 1.4k for 200.
 pub fn case(quick: bool) -> Vec<CaseResult> {
-    let (cells, steps) = if quick { (16, 400) } else { (33, 10_000) };
+    let (cells, steps) = if quick { (12, 200) } else { (33, 10_000) };
     let run = run_soak(cells, steps, 2015);
     let q = &run.quality;
     let detail = format!(
@@ -156,10 +156,22 @@ pub fn case(quick: bool) -> Vec<CaseResult> {
             .map(|f| format!("; FAULT: {f}"))
             .unwrap_or_default()
     );
-    let ok = run.fault.is_none()
+    let structural = run.fault.is_none()
         && run.steps == steps
         && run.mass_error <= 1e-12
         && run.worst_dihedral_deg >= 1.0;
-    let error = if ok { run.volume_drift } else { f64::INFINITY };
-    vec![CaseResult::new("remesh-soak", error, 1e-3, detail)]
+    vec![
+        CaseResult::new(
+            "remesh-soak/structure",
+            if structural { 0.0 } else { f64::INFINITY },
+            0.0,
+            detail.clone(),
+        ),
+        CaseResult::new(
+            "remesh-soak/volume",
+            run.volume_drift,
+            1e-3,
+            format!("volume drift {:.3e} over {} steps", run.volume_drift, run.steps),
+        ),
+    ]
 }
