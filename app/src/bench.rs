@@ -343,6 +343,34 @@ fn demo_stages(out: &mut Vec<StageRow>) -> Result<()> {
     Ok(())
 }
 
+/// The pour scene (Figure 3) with remeshing: the remesh stage's share of the step (the paper
+/// reports 6–41 % meshing; the aim here is ≤ 25 %). `quick` runs the reduced variant, the full
+/// bench the scene as shipped to 0.3 s (all three outlet shapes).
+fn pour_stages(quick: bool, out: &mut Vec<StageRow>) -> Result<()> {
+    let mut scene =
+        furrow_core::verify::pour_codims::pour_scene(quick).map_err(anyhow::Error::msg)?;
+    if !quick {
+        scene.simulation.duration = 0.3;
+    }
+    let mut sim = scene.build()?;
+    let duration = scene.simulation.duration;
+    while sim.time < duration * (1.0 - 1e-12) {
+        sim.step(duration - sim.time)?;
+    }
+    let steps = sim.step_index;
+    push_stages(
+        &format!(
+            "pour-sphere{} to {duration} s ({} particles at the end), {steps} steps",
+            if quick { " (quick)" } else { "" },
+            sim.complex.particles.len()
+        ),
+        &sim,
+        steps,
+        out,
+    );
+    Ok(())
+}
+
 /// Runs the benchmarks.
 pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
     if let Some(o) = only {
@@ -360,6 +388,7 @@ pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
     }
     if want("stages") {
         demo_stages(&mut report.stages)?;
+        pour_stages(quick, &mut report.stages)?;
     }
     if want("solvers") {
         solvers(quick, &mut report.solvers, &mut report.stages)?;

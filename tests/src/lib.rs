@@ -464,6 +464,8 @@ pub struct Vtk {
     pub point_scalars: Vec<(String, Vec<f64>)>,
     /// `VECTORS velocity`.
     pub velocity: Vec<[f64; 3]>,
+    /// `COLOR_SCALARS codimension_color` (one RGB per cell).
+    pub cell_colors: Vec<[f64; 3]>,
 }
 
 impl Vtk {
@@ -632,6 +634,32 @@ pub fn parse_vtk(text: &str, name: &str) -> Vtk {
                     if w.get(1) == Some(&"velocity") {
                         vtk.velocity.push([v[0], v[1], v[2]]);
                     }
+                }
+            }
+            Some("COLOR_SCALARS") => {
+                assert!(
+                    !in_point_data,
+                    "{name} line {k}: cell colours after POINT_DATA"
+                );
+                for c in 0..m {
+                    let (k1, l) = lines
+                        .next()
+                        .unwrap_or_else(|| panic!("{name}: COLOR_SCALARS end early"));
+                    let v = floats(l, k1 + 1, 3);
+                    // Green tets, blue triangles, red segments, white droplets.
+                    let expect = match vtk.cell_types[c] {
+                        10 => [0.0, 1.0, 0.0],
+                        5 => [0.0, 0.0, 1.0],
+                        3 => [1.0, 0.0, 0.0],
+                        _ => [1.0, 1.0, 1.0],
+                    };
+                    assert_eq!(
+                        [v[0], v[1], v[2]],
+                        expect,
+                        "{name} line {}: colour of cell {c}",
+                        k1 + 1
+                    );
+                    vtk.cell_colors.push([v[0], v[1], v[2]]);
                 }
             }
             None => {}

@@ -195,7 +195,14 @@ impl Particles {
             .map(|&(k, r)| r.clamp(0.0, 1.0) * self.mass[k as usize])
             .collect();
         let total: f64 = moved.iter().sum();
-        assert!(total > 0.0, "split_off moves no mass: {sources:?} masses {:?}", sources.iter().map(|s| self.mass[s.0 as usize]).collect::<Vec<_>>());
+        assert!(
+            total > 0.0,
+            "split_off moves no mass: {sources:?} masses {:?}",
+            sources
+                .iter()
+                .map(|s| self.mass[s.0 as usize])
+                .collect::<Vec<_>>()
+        );
         let w: Vec<(u32, f64)> = sources
             .iter()
             .zip(&moved)
@@ -229,10 +236,7 @@ impl Particles {
         blend_into(self, &w, i, x);
         self.mass[i] = m;
         self.mass[j] = 0.0;
-        let mixed = Parents::mix(&[
-            (&lineage.parents[i], w[0].1),
-            (&lineage.parents[j], w[1].1),
-        ]);
+        let mixed = Parents::mix(&[(&lineage.parents[i], w[0].1), (&lineage.parents[j], w[1].1)]);
         lineage.parents[i] = mixed;
     }
 
@@ -251,10 +255,7 @@ impl Particles {
         blend_into(self, &w, j, x);
         self.mass[j] = m;
         self.mass[i] -= amount;
-        let mixed = Parents::mix(&[
-            (&lineage.parents[j], w[0].1),
-            (&lineage.parents[i], w[1].1),
-        ]);
+        let mixed = Parents::mix(&[(&lineage.parents[j], w[0].1), (&lineage.parents[i], w[1].1)]);
         lineage.parents[j] = mixed;
     }
 
@@ -354,8 +355,26 @@ mod tests {
             width: 2,
             data: Vec::new(),
         });
-        p.push(DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), 1.0, 1000.0, 1e-3, 10.0, 0.1, 0);
-        p.push(DVec3::X, DVec3::new(0.0, 2.0, 0.0), 3.0, 500.0, 3e-3, 20.0, 0.3, 1);
+        p.push(
+            DVec3::ZERO,
+            DVec3::new(1.0, 0.0, 0.0),
+            1.0,
+            1000.0,
+            1e-3,
+            10.0,
+            0.1,
+            0,
+        );
+        p.push(
+            DVec3::X,
+            DVec3::new(0.0, 2.0, 0.0),
+            3.0,
+            500.0,
+            3e-3,
+            20.0,
+            0.3,
+            1,
+        );
         p.channels[0].data = vec![1.0, 0.0, 0.0, 1.0];
         p
     }

@@ -170,7 +170,9 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
             ed.edge(a, v)
         }
     };
-    let h_ab = 0.5 * (ed.complex.particles.length_scale[a as usize] + ed.complex.particles.length_scale[b as usize]);
+    let h_ab = 0.5
+        * (ed.complex.particles.length_scale[a as usize]
+            + ed.complex.particles.length_scale[b as usize]);
     // New edges stay below the split threshold.
     let mut others = ed.neighbours(a);
     others.extend(ed.neighbours(b));
@@ -226,7 +228,9 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
         let new = ff.map(|v| rel(ed, v));
         let n_old = (old[1] - old[0]).cross(old[2] - old[0]);
         let n_new = (new[1] - new[0]).cross(new[2] - new[0]);
-        if !(n_old.dot(n_new) > 0.0) || tri_quality(new) < 0.5 * lim.min_quality.min(tri_quality(old)) {
+        if !(n_old.dot(n_new) > 0.0)
+            || tri_quality(new) < 0.5 * lim.min_quality.min(tri_quality(old))
+        {
             return false;
         }
         if ff.contains(&a) && ed.has_tri(ff.map(|v| if v == a { b } else { v })) {

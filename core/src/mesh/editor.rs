@@ -232,7 +232,10 @@ impl MeshEditor {
     /// [`crate::complex::Particles::split_off`]).
     pub fn split_off(&mut self, sources: &[(u32, f64)], x: DVec3) -> u32 {
         let x = self.complex.domain.wrap(x);
-        let id = self.complex.particles.split_off(sources, x, &mut self.lineage);
+        let id = self
+            .complex
+            .particles
+            .split_off(sources, x, &mut self.lineage);
         self.vtet.push(Vec::new());
         self.vtri.push(Vec::new());
         self.vseg.push(Vec::new());
@@ -464,11 +467,7 @@ impl MeshEditor {
         } = self;
         let keep: Vec<bool> = dead.iter().map(|&d| !d).collect();
         let remap = complex.particles.retain(&keep, &mut lineage);
-        fn compact<const K: usize>(
-            elems: &mut Vec<[u32; K]>,
-            alive: &[bool],
-            remap: &[u32],
-        ) {
+        fn compact<const K: usize>(elems: &mut Vec<[u32; K]>, alive: &[bool], remap: &[u32]) {
             let mut k = alive.iter();
             elems.retain(|_| *k.next().expect("one flag per element"));
             for e in elems.iter_mut() {

@@ -128,10 +128,10 @@ pub fn improve_tet(ed: &mut MeshEditor, t: u32) -> bool {
                 oo.contains(&f[1]) && oo.contains(&f[2])
             }
         });
-        if let Some(o) = other {
-            if try_flip_23(ed, t, o) {
-                return true;
-            }
+        if let Some(o) = other
+            && try_flip_23(ed, t, o)
+        {
+            return true;
         }
     }
     false

@@ -61,7 +61,9 @@ pub fn check_complex(c: &Complex) -> Result<(), String> {
     for (s, ss) in c.segs.iter().enumerate() {
         let k = [ss[0].min(ss[1]), ss[0].max(ss[1])];
         if edges.contains(&k) {
-            return Err(format!("free segment {s} {ss:?} is an edge of a tet or triangle"));
+            return Err(format!(
+                "free segment {s} {ss:?} is an edge of a tet or triangle"
+            ));
         }
         if !segs.insert(k) {
             return Err(format!("segment {s} {ss:?} is a duplicate"));
@@ -76,37 +78,58 @@ pub fn check_incidence(ed: &MeshEditor) -> Result<(), String> {
     for i in 0..ed.len() as u32 {
         for &t in ed.tets_of(i) {
             if !ed.tet_alive(t) || !c.tets[t as usize].contains(&i) {
-                return Err(format!("particle {i} lists tet {t}, which does not hold it"));
+                return Err(format!(
+                    "particle {i} lists tet {t}, which does not hold it"
+                ));
             }
         }
         for &f in ed.tris_of(i) {
             if !ed.tri_alive(f) || !c.tris[f as usize].contains(&i) {
-                return Err(format!("particle {i} lists triangle {f}, which does not hold it"));
+                return Err(format!(
+                    "particle {i} lists triangle {f}, which does not hold it"
+                ));
             }
         }
         for &s in ed.segs_of(i) {
             if !ed.seg_alive(s) || !c.segs[s as usize].contains(&i) {
-                return Err(format!("particle {i} lists segment {s}, which does not hold it"));
+                return Err(format!(
+                    "particle {i} lists segment {s}, which does not hold it"
+                ));
             }
         }
         if ed.is_dead(i) && !ed.is_point(i) {
             return Err(format!("absorbed particle {i} still has elements"));
         }
     }
-    let live_tet_refs: usize = (0..c.tets.len() as u32).filter(|&t| ed.tet_alive(t)).count() * 4;
+    let live_tet_refs: usize = (0..c.tets.len() as u32)
+        .filter(|&t| ed.tet_alive(t))
+        .count()
+        * 4;
     let listed: usize = (0..ed.len() as u32).map(|i| ed.tets_of(i).len()).sum();
     if live_tet_refs != listed {
-        return Err(format!("{live_tet_refs} tet-vertex references but {listed} listed"));
+        return Err(format!(
+            "{live_tet_refs} tet-vertex references but {listed} listed"
+        ));
     }
-    let live_tri_refs: usize = (0..c.tris.len() as u32).filter(|&f| ed.tri_alive(f)).count() * 3;
+    let live_tri_refs: usize = (0..c.tris.len() as u32)
+        .filter(|&f| ed.tri_alive(f))
+        .count()
+        * 3;
     let listed: usize = (0..ed.len() as u32).map(|i| ed.tris_of(i).len()).sum();
     if live_tri_refs != listed {
-        return Err(format!("{live_tri_refs} triangle-vertex references but {listed} listed"));
+        return Err(format!(
+            "{live_tri_refs} triangle-vertex references but {listed} listed"
+        ));
     }
-    let live_seg_refs: usize = (0..c.segs.len() as u32).filter(|&s| ed.seg_alive(s)).count() * 2;
+    let live_seg_refs: usize = (0..c.segs.len() as u32)
+        .filter(|&s| ed.seg_alive(s))
+        .count()
+        * 2;
     let listed: usize = (0..ed.len() as u32).map(|i| ed.segs_of(i).len()).sum();
     if live_seg_refs != listed {
-        return Err(format!("{live_seg_refs} segment-vertex references but {listed} listed"));
+        return Err(format!(
+            "{live_seg_refs} segment-vertex references but {listed} listed"
+        ));
     }
     Ok(())
 }

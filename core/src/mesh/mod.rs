@@ -180,7 +180,12 @@ fn edges(ed: &MeshEditor) -> Vec<(f64, u32, u32)> {
 /// Tries to collapse edge (a, b) in the preferred direction (the survivor is the boundary
 /// vertex, else the heavier, else the lower index), then the other.
 fn collapse_either(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimits) -> bool {
-    let key = |ed: &MeshEditor, v: u32| (ed.is_boundary_vertex(v), ed.complex.particles.mass[v as usize]);
+    let key = |ed: &MeshEditor, v: u32| {
+        (
+            ed.is_boundary_vertex(v),
+            ed.complex.particles.mass[v as usize],
+        )
+    };
     let (ka, kb) = (key(ed, a), key(ed, b));
     let b_survives = (kb.0, kb.1) > (ka.0, ka.1) || ((kb.0, kb.1) == (ka.0, ka.1) && b < a);
     let (from, into) = if b_survives { (a, b) } else { (b, a) };
@@ -218,7 +223,8 @@ pub fn remesh_observed(
     // segments become droplets.
     if s.rupture_thickness > 0.0 {
         for f in 0..ed.complex.tris.len() as u32 {
-            if ed.tri_alive(f) && thickness(&ed, &ed.complex.tris[f as usize]) < s.rupture_thickness {
+            if ed.tri_alive(f) && thickness(&ed, &ed.complex.tris[f as usize]) < s.rupture_thickness
+            {
                 transitions::rupture_triangle(&mut ed, f);
                 r.triangles_ruptured += 1;
                 after(&ed, "rupture triangle");
@@ -235,9 +241,7 @@ pub fn remesh_observed(
             ed.remove_seg(sg);
             r.segments_ruptured += 1;
             after(&ed, "rupture segment");
-        } else if ed.edge(a, b).length() < s.c_drop * d
-            && collapse_either(&mut ed, a, b, &lim)
-        {
+        } else if ed.edge(a, b).length() < s.c_drop * d && collapse_either(&mut ed, a, b, &lim) {
             r.droplets += 1;
             after(&ed, "droplet");
         }
@@ -248,12 +252,15 @@ pub fn remesh_observed(
         r.snaps += snap_vertices::snap_pass(&mut ed, s.c_snap, s.min_quality, after);
     }
 
-    // 3. Split long edges, longest first.
-    for (len, a, b) in edges(&ed).into_iter().rev() {
-        let hbar = ed.mean_h(&[a, b]);
-        if len <= s.c_split * hbar {
-            break;
-        }
+    // 3. Split long edges, the longest relative to their own h̄ first (h varies across the
+    // complex, so absolute length would let one coarse edge hide every fine one).
+    let mut long: Vec<(f64, u32, u32)> = edges(&ed)
+        .into_iter()
+        .map(|(len, a, b)| (len / ed.mean_h(&[a, b]), a, b))
+        .filter(|e| e.0 > s.c_split)
+        .collect();
+    long.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    for (_, a, b) in long {
         if !ed.is_dead(a) && !ed.is_dead(b) && ed.adjacent(a, b) {
             split_edge::split_edge(&mut ed, a, b);
             r.splits += 1;

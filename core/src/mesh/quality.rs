@@ -93,8 +93,8 @@ mod tests {
 
     fn regular() -> [DVec3; 4] {
         [
-            DVec3::new(1.0, 1.0, 1.0),
             DVec3::new(1.0, -1.0, -1.0),
+            DVec3::new(1.0, 1.0, 1.0),
             DVec3::new(-1.0, 1.0, -1.0),
             DVec3::new(-1.0, -1.0, 1.0),
         ]
@@ -103,6 +103,7 @@ mod tests {
     #[test]
     fn regular_tet_measures() {
         let p = regular();
+        assert!(tet_volume(p) > 0.0);
         assert!((tet_quality(p) - 1.0).abs() < 1e-12);
         // Regular tet dihedral angle: arccos(1/3) = 70.5288°.
         assert!((tet_min_dihedral_deg(p) - (1.0f64 / 3.0).acos().to_degrees()).abs() < 1e-9);

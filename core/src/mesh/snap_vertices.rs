@@ -30,7 +30,12 @@ pub fn snap_pass(
         .iter()
         .map(|&i| ed.complex.particles.length_scale[i as usize])
         .fold(0.0, f64::max);
-    let pairs = close_pairs(&ed.complex.domain, &ids, &ed.complex.particles.x, c_snap * hmax);
+    let pairs = close_pairs(
+        &ed.complex.domain,
+        &ids,
+        &ed.complex.particles.x,
+        c_snap * hmax,
+    );
     let mut touched = vec![false; n as usize];
     let mut count = 0;
     for (d, i, j) in pairs {

@@ -9,12 +9,7 @@ use crate::complex::Domain;
 /// Pairs `(i, j)`, `i < j`, of the given points closer than `radius` (minimum image in a
 /// periodic domain), with their distance; sorted by distance, then indices, so the result is
 /// deterministic.
-pub fn close_pairs(
-    domain: &Domain,
-    ids: &[u32],
-    x: &[DVec3],
-    radius: f64,
-) -> Vec<(f64, u32, u32)> {
+pub fn close_pairs(domain: &Domain, ids: &[u32], x: &[DVec3], radius: f64) -> Vec<(f64, u32, u32)> {
     if ids.len() < 2 || !(radius > 0.0) {
         return Vec::new();
     }
@@ -91,7 +86,9 @@ mod tests {
         let mut x = Vec::new();
         let mut s = 12345u64;
         let mut rnd = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..300 {
@@ -112,6 +109,9 @@ mod tests {
         let mut got_ij: Vec<(u32, u32)> = got.iter().map(|p| (p.1, p.2)).collect();
         got_ij.sort_unstable();
         assert_eq!(got_ij, want);
-        assert!(want.iter().any(|&(i, j)| (x[i as usize].x - x[j as usize].x).abs() > 0.5));
+        assert!(
+            want.iter()
+                .any(|&(i, j)| (x[i as usize].x - x[j as usize].x).abs() > 0.5)
+        );
     }
 }

@@ -11,7 +11,8 @@ use crate::complex::mutation::{Lineage, Parents};
 
 /// The JSON text of one frame's parents.
 pub fn lineage_json(frame: usize, previous_particles: usize, lineage: &Lineage) -> String {
-    let mut s = format!("{{\"frame\":{frame},\"previous_particles\":{previous_particles},\"parents\":[");
+    let mut s =
+        format!("{{\"frame\":{frame},\"previous_particles\":{previous_particles},\"parents\":[");
     for (k, p) in lineage.parents.iter().enumerate() {
         if k > 0 {
             s.push(',');

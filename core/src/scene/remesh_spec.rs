@@ -101,7 +101,13 @@ fn invalid(file: &str, key: String, message: String) -> SceneError {
     }
 }
 
-fn check(file: &str, key: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<Option<f64>, SceneError> {
+fn check(
+    file: &str,
+    key: &str,
+    v: Option<f64>,
+    lo: f64,
+    hi: f64,
+) -> Result<Option<f64>, SceneError> {
     match v {
         Some(x) if !(x >= lo && x <= hi) => Err(invalid(
             file,
@@ -157,10 +163,22 @@ impl RemeshSpec {
         let rules = LengthScaleRules {
             base,
             codim_factor: [1.0, sheet, fil, fil],
-            near_solid_distance: check(file, "near_solid_distance", self.near_solid_distance, 0.0, 1e3)?
-                .unwrap_or(0.0),
-            near_solid_factor: check(file, "near_solid_factor", self.near_solid_factor, 0.01, 100.0)?
-                .unwrap_or(1.0),
+            near_solid_distance: check(
+                file,
+                "near_solid_distance",
+                self.near_solid_distance,
+                0.0,
+                1e3,
+            )?
+            .unwrap_or(0.0),
+            near_solid_factor: check(
+                file,
+                "near_solid_factor",
+                self.near_solid_factor,
+                0.01,
+                100.0,
+            )?
+            .unwrap_or(1.0),
         };
         Ok(Some((s, rules)))
     }
@@ -168,7 +186,12 @@ impl RemeshSpec {
 
 impl SourceSpec {
     /// The source, validated (`k` is its index in `[[sources]]`).
-    pub fn build(&self, file: &str, k: usize, materials: &[Material]) -> Result<Source, SceneError> {
+    pub fn build(
+        &self,
+        file: &str,
+        k: usize,
+        materials: &[Material],
+    ) -> Result<Source, SceneError> {
         let key = format!("sources[{k}]");
         let mat = materials
             .iter()

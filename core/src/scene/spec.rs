@@ -501,9 +501,13 @@ impl Scene {
                 format!("must be ≥ 0 m, got {}", s.min_thickness),
             ));
         }
-        let volume_correction = s
-            .volume_correction
-            .unwrap_or(if self.remesh.as_ref().is_some_and(|r| r.enabled) { 0.0 } else { 1.0 });
+        let volume_correction =
+            s.volume_correction
+                .unwrap_or(if self.remesh.as_ref().is_some_and(|r| r.enabled) {
+                    0.0
+                } else {
+                    1.0
+                });
         if !(0.0..=1.0).contains(&volume_correction) {
             return Err(self.invalid(
                 "simulation.volume_correction",

@@ -13,17 +13,17 @@ use std::time::Instant;
 
 use glam::DVec3;
 
+use crate::complex::mutation::{Lineage, Parents};
 use crate::complex::volumes::ElementGeometry;
 use crate::complex::{Complex, ControlVolumes, DofMap, Incidence};
-use crate::complex::mutation::{Lineage, Parents};
 use crate::contact::{self, ContactSettings, Solid};
 use crate::mesh::length_scale::LengthScaleRules;
 use crate::mesh::{RemeshReport, RemeshSettings};
-use crate::source::Source;
 use crate::ops::gradient::GradientKind;
 use crate::ops::{ParticleGradient, Transfer};
 use crate::rheology::Material;
 use crate::solve::{SolveError, SolveReport, SolveSettings};
+use crate::source::Source;
 
 pub use state::{ContactState, StageTimes};
 
@@ -363,7 +363,9 @@ impl Simulation {
         }
         let n1 = self.complex.particles.len();
         // New source particles have no parents; caches grow with neutral values.
-        self.lineage.parents.extend((n0..n1).map(|_| Parents::Mixed(Vec::new())));
+        self.lineage
+            .parents
+            .extend((n0..n1).map(|_| Parents::Mixed(Vec::new())));
         self.viscosity.resize(n1, 0.0);
         self.shear_rate.resize(n1, 0.0);
         if changed {
@@ -385,21 +387,16 @@ impl Simulation {
             if rep.changed() {
                 changed = true;
                 self.follow(&lin);
-                for src in &mut self.sources {
-                    let moved = src.last_layer().iter().any(|&i| {
-                        !lin.parents.iter().any(|p| *p == Parents::Itself(i))
-                    });
-                    if moved {
-                        src.detach();
-                    } else {
-                        let mut map = vec![u32::MAX; n1];
-                        for (k, p) in lin.parents.iter().enumerate() {
-                            if let Parents::Itself(i) = p {
-                                map[*i as usize] = k as u32;
-                            }
-                        }
-                        src.remap(&map);
+                // Sources keep joining to their newest layer only if remeshing left every
+                // particle of it unmixed; otherwise they start a new piece.
+                let mut map = vec![u32::MAX; n1];
+                for (k, p) in lin.parents.iter().enumerate() {
+                    if let Parents::Itself(i) = p {
+                        map[*i as usize] = k as u32;
                     }
+                }
+                for src in &mut self.sources {
+                    src.remap(&map);
                 }
                 self.lineage = lin.compose(&self.lineage);
             }

@@ -28,10 +28,11 @@ pub struct PourRun {
     pub steps: u64,
 }
 
-/// Runs the pour scene (`quick` = reduced) to its end.
-pub fn run_pour(quick: bool) -> Result<PourRun, String> {
-    let mut scene = Scene::parse(POUR_SCENE, "assets/scenes/pour-sphere.toml")
-        .map_err(|e| e.to_string())?;
+/// The pour scene as shipped, or (`quick`) reduced to the thinning source with a coarser
+/// spacing and the outlet schedule compressed into 0.15 s.
+pub fn pour_scene(quick: bool) -> Result<Scene, String> {
+    let mut scene =
+        Scene::parse(POUR_SCENE, "assets/scenes/pour-sphere.toml").map_err(|e| e.to_string())?;
     if quick {
         scene.sources.truncate(1);
         let s = &mut scene.sources[0];
@@ -42,6 +43,12 @@ pub fn run_pour(quick: bool) -> Result<PourRun, String> {
         scene.simulation.duration = 0.15;
         scene.simulation.frame_interval = 0.01;
     }
+    Ok(scene)
+}
+
+/// Runs the pour scene (`quick` = reduced) to its end.
+pub fn run_pour(quick: bool) -> Result<PourRun, String> {
+    let mut scene = pour_scene(quick)?;
     let mut sim = scene.build().map_err(|e| e.to_string())?;
     let mut run = PourRun::default();
     let (duration, interval) = (scene.simulation.duration, scene.simulation.frame_interval);
@@ -57,9 +64,7 @@ pub fn run_pour(quick: bool) -> Result<PourRun, String> {
         let mass_volume: f64 = p.mass.iter().zip(&p.density).map(|(m, r)| m / r).sum();
         let expect = sim.initial_mass + sim.emitted_mass;
         if expect > 0.0 {
-            run.mass_error = run
-                .mass_error
-                .max((p.total_mass() - expect).abs() / expect);
+            run.mass_error = run.mass_error.max((p.total_mass() - expect).abs() / expect);
             run.volume_drift = run
                 .volume_drift
                 .max((volume - mass_volume).abs() / mass_volume);
@@ -75,7 +80,11 @@ pub fn run_pour(quick: bool) -> Result<PourRun, String> {
             .sum::<f64>();
         total_s += times.total();
     }
-    run.remesh_share = if total_s > 0.0 { remesh_s / total_s } else { 0.0 };
+    run.remesh_share = if total_s > 0.0 {
+        remesh_s / total_s
+    } else {
+        0.0
+    };
     run.steps = sim.step_index;
     Ok(run)
 }

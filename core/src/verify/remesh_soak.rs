@@ -171,7 +171,10 @@ pub fn case(quick: bool) -> Vec<CaseResult> {
             "remesh-soak/volume",
             run.volume_drift,
             1e-3,
-            format!("volume drift {:.3e} over {} steps", run.volume_drift, run.steps),
+            format!(
+                "volume drift {:.3e} over {} steps",
+                run.volume_drift, run.steps
+            ),
         ),
     ]
 }
