@@ -72,3 +72,19 @@ fn refined_demo_scene_is_bit_identical_on_one_and_two_threads() {
         "only {n} particles: the refined scene no longer spans two reduction chunks"
     );
 }
+
+/// The demo with remeshing on, 40 steps (splits and collapses happen in these steps): the
+/// remesher is serial and ordered, so the bits still do not depend on the thread count.
+#[test]
+fn remeshed_demo_is_bit_identical_on_one_and_two_threads() {
+    let scene = DEMO.replace("[[solids]]", "[remesh]\n\n[[solids]]");
+    let n = compare(&scene, 40);
+    let plain = Scene::parse(DEMO, "demo.toml")
+        .unwrap()
+        .build()
+        .unwrap()
+        .complex
+        .particles
+        .len();
+    assert!(n > plain, "remeshing added no particles ({n} vs {plain})");
+}

@@ -370,6 +370,44 @@ impl MeshEditor {
         })
     }
 
+    /// [`MeshEditor::is_boundary_vertex`] for every particle at once, from one sort of all
+    /// tet faces (a face met once is on the boundary).
+    pub fn boundary_vertices(&self) -> Vec<bool> {
+        let n = self.len();
+        let mut faces: Vec<[u32; 3]> = Vec::with_capacity(4 * self.complex.tets.len());
+        for (t, tt) in self.complex.tets.iter().enumerate() {
+            if !self.tet_alive[t] {
+                continue;
+            }
+            let mut k = *tt;
+            k.sort_unstable();
+            faces.push([k[1], k[2], k[3]]);
+            faces.push([k[0], k[2], k[3]]);
+            faces.push([k[0], k[1], k[3]]);
+            faces.push([k[0], k[1], k[2]]);
+        }
+        faces.sort_unstable();
+        let mut out: Vec<bool> = (0..n)
+            .map(|i| {
+                !self.vtri[i].is_empty() || !self.vseg[i].is_empty() || self.vtet[i].is_empty()
+            })
+            .collect();
+        let mut k = 0;
+        while k < faces.len() {
+            let mut j = k + 1;
+            while j < faces.len() && faces[j] == faces[k] {
+                j += 1;
+            }
+            if j - k == 1 {
+                for &v in &faces[k] {
+                    out[v as usize] = true;
+                }
+            }
+            k = j;
+        }
+        out
+    }
+
     /// Whether a live tet has exactly the vertex set of `t`.
     pub fn has_tet(&self, t: [u32; 4]) -> bool {
         let mut s = t;
@@ -481,5 +519,37 @@ impl MeshEditor {
         compact(&mut complex.tris, &tri_alive, &remap);
         compact(&mut complex.segs, &seg_alive, &remap);
         (complex, lineage)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::build::{ShapeAttributes, add_tet_block};
+
+    #[test]
+    fn boundary_vertices_agree_with_the_local_query() {
+        let mut c = Complex::default();
+        let attr = ShapeAttributes {
+            density: 1000.0,
+            length_scale: 0.1,
+            ..Default::default()
+        };
+        add_tet_block(
+            &mut c,
+            DVec3::ZERO,
+            DVec3::splat(0.3),
+            [3; 3],
+            [false; 3],
+            attr,
+            &|_| true,
+        );
+        let ed = MeshEditor::new(c);
+        let all = ed.boundary_vertices();
+        for i in 0..ed.len() as u32 {
+            assert_eq!(all[i as usize], ed.is_boundary_vertex(i), "particle {i}");
+        }
+        // A 4×4×4 lattice has 2×2×2 interior points.
+        assert_eq!(all.iter().filter(|&&b| !b).count(), 8);
     }
 }

@@ -337,7 +337,10 @@ pub fn remesh_observed(
                 })
                 .count()
         };
-        let flat = quality::tet_min_dihedral_deg(p) < s.min_dihedral_deg
+        // The dihedral test only where quality is poor (a tet of volume–length quality
+        // ≥ 0.5 has no dihedral angle near 1°; the soak test measures every angle).
+        let flat = (quality::tet_quality(p) < 0.5
+            && quality::tet_min_dihedral_deg(p) < s.min_dihedral_deg)
             || (quality::tet_min_altitude(p) < s.c_flat * ed.mean_h(&tt) && boundary_faces() >= 2);
         if flat {
             transitions::flatten_tet(&mut ed, t);

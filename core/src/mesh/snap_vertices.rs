@@ -23,8 +23,9 @@ pub fn snap_pass(
     after: &mut dyn FnMut(&MeshEditor, &'static str),
 ) -> usize {
     let n = ed.len() as u32;
+    let boundary = ed.boundary_vertices();
     let ids: Vec<u32> = (0..n)
-        .filter(|&i| !ed.is_dead(i) && ed.is_boundary_vertex(i))
+        .filter(|&i| !ed.is_dead(i) && boundary[i as usize])
         .collect();
     let hmax = ids
         .iter()
