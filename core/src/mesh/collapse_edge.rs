@@ -20,6 +20,9 @@ use glam::DVec3;
 use super::editor::MeshEditor;
 use super::quality::{tet_quality, tet_volume, tri_quality};
 
+/// Largest relative change of the two stars' tet volume a collapse may make.
+pub const MAX_COLLAPSE_VOLUME_CHANGE: f64 = 0.02;
+
 /// Thresholds of one collapse.
 #[derive(Clone, Copy, Debug)]
 pub struct CollapseLimits {
@@ -191,6 +194,7 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
     let mut worst_before = f64::INFINITY;
     let mut worst_after = f64::INFINITY;
     let mut seen: Vec<u32> = Vec::new();
+    let (mut vol_before, mut vol_after) = (0.0, 0.0);
     for &t in ed.tets_of(a).iter().chain(ed.tets_of(b)) {
         if seen.contains(&t) {
             continue;
@@ -198,9 +202,11 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
         seen.push(t);
         let tt = ed.complex.tets[t as usize];
         worst_before = worst_before.min(tet_quality(tt.map(|v| xa + ed.edge(a, v))));
+        vol_before += tet_volume(tt.map(|v| xa + ed.edge(a, v)));
         if tt.contains(&a) && tt.contains(&b) {
             continue;
         }
+        vol_after += tet_volume(tt.map(|v| rel(ed, v)));
         let q = tet_quality(tt.map(|v| rel(ed, v)));
         if !(q > 0.0) {
             return false;
@@ -209,6 +215,12 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
         if tt.contains(&a) && ed.has_tet(tt.map(|v| if v == a { b } else { v })) {
             return false;
         }
+    }
+    // A boundary collapse whose volume-keeping point fell off the edge changes the volume;
+    // more than MAX_COLLAPSE_VOLUME_CHANGE of the stars' volume is refused (the mass there
+    // could not keep its density).
+    if (vol_after - vol_before).abs() > MAX_COLLAPSE_VOLUME_CHANGE * vol_before {
+        return false;
     }
     if worst_after < lim.min_quality.min(worst_before) {
         return false;
@@ -247,6 +259,19 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
             return false;
         }
     }
+    // Densities before, so the ring and the survivor keep them (see `rebalance`).
+    let ring: Vec<u32> = others
+        .iter()
+        .copied()
+        .filter(|&v| v != a && v != b)
+        .collect();
+    let mut densities = ed.densities(&ring);
+    let pair = {
+        let w = ed.control_volume(a) + ed.control_volume(b);
+        let m = ed.complex.particles.mass[a as usize] + ed.complex.particles.mass[b as usize];
+        if w > 0.0 { m / w } else { 0.0 }
+    };
+    densities.push((b, pair));
     // Apply: drop the elements of the edge, keeping their images where nothing else has them.
     let mut tri_images = Vec::new();
     let mut seg_images = Vec::new();
@@ -265,18 +290,6 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
     for s in ed.edge_segs(a, b) {
         ed.remove_seg(s);
     }
-    // Neighbours whose control volume the collapse changes, with their effective densities
-    // m/W before: afterwards each keeps its density and the survivor takes the rest, so a
-    // collapse in a region where ρW = m held leaves it holding (mass exact either way).
-    let mut ring: Vec<(u32, f64)> = Vec::new();
-    for &v in &others {
-        if v != a && v != b {
-            let w = ed.control_volume(v);
-            if w > 0.0 {
-                ring.push((v, ed.complex.particles.mass[v as usize] / w));
-            }
-        }
-    }
     ed.replace_vertex(a, b);
     ed.absorb(b, a, p_new);
     for f in tri_images {
@@ -290,17 +303,6 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
         }
     }
     ed.tidy_around(b);
-    for (v, density) in ring {
-        let target = density * ed.control_volume(v);
-        let m = ed.complex.particles.mass[v as usize];
-        // At most a quarter of either side's mass moves, so no particle is drained (a
-        // neighbour whose control volume nearly vanished keeps most of its mass).
-        if target < m {
-            ed.transfer(v, b, (m - target).min(0.25 * m));
-        } else {
-            let spare = ed.complex.particles.mass[b as usize];
-            ed.transfer(b, v, (target - m).min(0.25 * spare));
-        }
-    }
+    ed.rebalance(&densities);
     true
 }

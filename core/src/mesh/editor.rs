@@ -261,6 +261,69 @@ impl MeshEditor {
             .transfer(from, to, amount, &mut self.lineage);
     }
 
+    /// The effective densities m/W of `group` (0 where W = 0), to pass to
+    /// [`MeshEditor::rebalance`] after an operation.
+    pub fn densities(&self, group: &[u32]) -> Vec<(u32, f64)> {
+        group
+            .iter()
+            .map(|&v| {
+                let w = self.control_volume(v);
+                let r = if w > 0.0 {
+                    self.complex.particles.mass[v as usize] / w
+                } else {
+                    0.0
+                };
+                (v, r)
+            })
+            .collect()
+    }
+
+    /// Moves mass within `group` so each particle's effective density m/W is what it was
+    /// before the operation (`group` holds (particle, density before)), all scaled by one
+    /// factor so the group's mass is exact. Where ρW = m held it holds again; an operation
+    /// that changed the group's volume spreads the mismatch over the group. Mass moves
+    /// through [`MeshEditor::transfer`] (momentum exact), greedily in group order, and no
+    /// particle gives more than three quarters of its mass.
+    pub fn rebalance(&mut self, group: &[(u32, f64)]) {
+        let live: Vec<(u32, f64)> = group
+            .iter()
+            .copied()
+            .filter(|&(v, r)| r > 0.0 && !self.is_dead(v))
+            .collect();
+        let mass = |ed: &MeshEditor, v: u32| ed.complex.particles.mass[v as usize];
+        let want: Vec<f64> = live
+            .iter()
+            .map(|&(v, r)| r * self.control_volume(v))
+            .collect();
+        let total: f64 = live.iter().map(|&(v, _)| mass(self, v)).sum();
+        let sum_want: f64 = want.iter().sum();
+        if !(sum_want > 0.0) {
+            return;
+        }
+        let k = total / sum_want;
+        let mut surplus: Vec<f64> = live
+            .iter()
+            .zip(&want)
+            .map(|(&(v, _), &w)| mass(self, v) - k * w)
+            .collect();
+        let mut budget: Vec<f64> = live.iter().map(|&(v, _)| 0.75 * mass(self, v)).collect();
+        for d in 0..live.len() {
+            for r in 0..live.len() {
+                if surplus[d] <= 0.0 || budget[d] <= 0.0 {
+                    break;
+                }
+                if surplus[r] >= 0.0 {
+                    continue;
+                }
+                let amount = surplus[d].min(-surplus[r]).min(budget[d]);
+                self.transfer(live[d].0, live[r].0, amount);
+                surplus[d] -= amount;
+                surplus[r] += amount;
+                budget[d] -= amount;
+            }
+        }
+    }
+
     /// Control volume W_n of Eq. 4 of particle `i` from its live elements and its current
     /// thickness (m/ρ for a point).
     pub fn control_volume(&self, i: u32) -> f64 {

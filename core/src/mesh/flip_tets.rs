@@ -1,7 +1,9 @@
 //! Tet flips for quality (BRIEF §9.2, "whatever quality improvement the volume needs"): the
 //! 2–3 flip (two tets sharing a face become three around the edge joining their apexes) and
 //! the 3–2 flip (three tets around an interior edge become two sharing a face). Both keep the
-//! region, hence the volume, exactly; particles do not move, so no attribute changes. A flip
+//! region, hence the volume, exactly; particles do not move. The flip shifts control volume
+//! between its five vertices, so mass follows (`MeshEditor::rebalance`) to keep each one's
+//! density. A flip
 //! is made only when it raises the worst volume–length quality of the tets involved.
 
 use super::editor::MeshEditor;
@@ -53,6 +55,7 @@ pub fn try_flip_23(ed: &mut MeshEditor, t1: u32, t2: u32) -> bool {
     if !(q_new > old) || !same_region(ed, &[a1, a2], &new) {
         return false;
     }
+    let densities = ed.densities(&[shared[0], shared[1], shared[2], d, e]);
     ed.remove_tet(t1);
     ed.remove_tet(t2);
     for t in new {
@@ -60,6 +63,7 @@ pub fn try_flip_23(ed: &mut MeshEditor, t1: u32, t2: u32) -> bool {
     }
     ed.tidy_around(d);
     ed.tidy_around(e);
+    ed.rebalance(&densities);
     true
 }
 
@@ -97,6 +101,7 @@ pub fn try_flip_32(ed: &mut MeshEditor, a: u32, b: u32) -> bool {
     if !(q_new > old) || !same_region(ed, &olds, &new) {
         return false;
     }
+    let densities = ed.densities(&[a, b, c, d, e]);
     for t in tets {
         ed.remove_tet(t);
     }
@@ -106,6 +111,7 @@ pub fn try_flip_32(ed: &mut MeshEditor, a: u32, b: u32) -> bool {
     for v in [c, d, e] {
         ed.tidy_around(v);
     }
+    ed.rebalance(&densities);
     true
 }
 

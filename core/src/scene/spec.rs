@@ -79,12 +79,10 @@ pub struct SimulationSpec {
     /// Largest friction coefficient.
     #[serde(default = "d_max_friction")]
     pub max_friction: f64,
-    /// Fraction of each particle's volume error the projection removes per step. Default 1
-    /// on a fixed topology, 0 with `[remesh]`: remeshing moves mass between particles, and
-    /// correcting those per-particle density jumps impulsively was measured unstable (the
-    /// demo blows up within 40 steps at any fraction from 0.1 to 1).
-    #[serde(default)]
-    pub volume_correction: Option<f64>,
+    /// Fraction of each particle's volume error the projection removes per step (at most
+    /// 5 % of the particle's volume per step).
+    #[serde(default = "d_volume_correction")]
+    pub volume_correction: f64,
     /// Contact margin (m): a particle closer than this to a solid is in contact. Default:
     /// 1e-3 × the smallest meshing length scale.
     pub contact_margin: Option<f64>,
@@ -123,6 +121,9 @@ fn d_min_thickness() -> f64 {
     1e-7
 }
 fn d_mu_ref() -> f64 {
+    1.0
+}
+fn d_volume_correction() -> f64 {
     1.0
 }
 fn d_max_friction() -> f64 {
@@ -501,13 +502,7 @@ impl Scene {
                 format!("must be ≥ 0 m, got {}", s.min_thickness),
             ));
         }
-        let volume_correction =
-            s.volume_correction
-                .unwrap_or(if self.remesh.as_ref().is_some_and(|r| r.enabled) {
-                    0.0
-                } else {
-                    1.0
-                });
+        let volume_correction = s.volume_correction;
         if !(0.0..=1.0).contains(&volume_correction) {
             return Err(self.invalid(
                 "simulation.volume_correction",

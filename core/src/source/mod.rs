@@ -47,21 +47,23 @@
 //!
 //! # Mass rule
 //!
-//! Every band's mass is ρ times its nominal volume, the band as it leaves the outlet (two
-//! layers one spacing apart): the outlet's flux is ρ · area · speed whatever the fluid
-//! downstream has done since. Each element adds its per-vertex share of Eq. 4 — ρ V_t/4
-//! (tets), ρ λ A_f/3 (triangles), ρ (π/4) λ² L_s/2 (segments) — to its vertices when the band
-//! is created, so a particle's mass is always ρ W_n of the elements it has (its downstream
-//! band only, for the newest layer; both bands once the next layer arrives). The first layer
-//! of a piece has no elements yet: it is given, provisionally, exactly the shares it will
-//! receive from the band behind it (computed from the same nominal band), and that band
-//! adds nothing more to it. So at every moment
-//! - every particle in elements has m = ρ W_n (in the nominal geometry), and a lone first
-//!   layer is droplets (points, W = m/ρ) that keep their mass bit for bit when joined;
-//! - Σ m added = ρ × emitted volume, the emitted volume being Σ of the nominal volumes of the
-//!   bands plus the provisional volume of a first layer still alone (reported in
-//!   [`EmitReport`], additive over calls);
-//! - a piece of K layers holds ρ · area · (K − 1) · spacing once K ≥ 2.
+//! Every band's mass is ρ times its volume *as measured when it is created* (the new layer at
+//! the outlet, the previous layer where it has flown to since): the fluid between them left
+//! the outlet and was stretched on the way (gravity accelerates the stream), and giving it
+//! the mass of that geometry keeps ρW_n = m from the start, so the projection has no volume
+//! error to correct. (The nominal flux ρ · area · speed would leave a freshly stretched
+//! stream under-dense by the stretch, about 13 % in the pour scene.) Each element adds its
+//! per-vertex share of Eq. 4 — ρ V_t/4 (tets), ρ λ A_f/3 (triangles), ρ (π/4) λ² L_s/2
+//! (segments) — to its vertices when the band is created. The first layer of a piece has no
+//! elements yet: it is given, provisionally, the shares of the nominal band behind it, and
+//! that band, when created, adds the difference between its measured shares and the
+//! provisional ones. So at every moment
+//! - every particle in elements has m = ρ W_n of its elements as they were created, and a
+//!   lone first layer is droplets (points, W = m/ρ);
+//! - Σ m added = ρ × emitted volume, the emitted volume being Σ of the band volumes plus the
+//!   provisional volume of a first layer still alone (reported in [`EmitReport`], additive
+//!   over calls); a piece of K layers holds ρ · area · (K − 1) · spacing when nothing moved
+//!   between emissions.
 //!
 //! Emitted particles have thickness λ = 0 (Disk), the slot thickness (Slot) or the diameter
 //! (Round), meshing length scale = spacing, and the source's material, density and

@@ -246,6 +246,62 @@ impl Band {
         band
     }
 
+    /// The same band measured at the actual positions (`previous` particles in `c`, `new`
+    /// positions), with shares and volume from those measures: the layer the band joins has
+    /// flown on since it left the outlet (gravity stretches the stream), so its real volume
+    /// differs from the nominal one, and mass follows the real volume so that ρW_n = m holds
+    /// from the start.
+    pub fn at_positions(
+        &self,
+        c: &Complex,
+        previous: &[u32],
+        new: &[DVec3],
+        rho: f64,
+        lambda: f64,
+    ) -> Band {
+        let x = |v: u32| {
+            let v = v as usize;
+            if v < self.n {
+                c.particles.x[previous[v] as usize]
+            } else {
+                new[v - self.n]
+            }
+        };
+        let d = |a: u32, b: u32| c.domain.delta(x(a), x(b));
+        let mut band = Band {
+            share: vec![0.0; 2 * self.n],
+            measure: Vec::with_capacity(self.measure.len()),
+            volume: 0.0,
+            ..self.clone()
+        };
+        for &[a, b, cc, e] in &self.tets {
+            let vol = geometry::tet_signed_volume(d(a, b), d(a, cc), d(a, e));
+            for v in [a, b, cc, e] {
+                band.share[v as usize] += rho * vol / 4.0;
+            }
+            band.measure.push(vol);
+            band.volume += vol;
+        }
+        for &[a, b, cc] in &self.tris {
+            let area = 0.5 * d(a, b).cross(d(a, cc)).length();
+            for v in [a, b, cc] {
+                band.share[v as usize] += rho * lambda * area / 3.0;
+            }
+            band.measure.push(area);
+            band.volume += lambda * area;
+        }
+        let cross = 0.25 * PI * lambda * lambda;
+        for &[a, b] in &self.segs {
+            let length = d(a, b).length();
+            for v in [a, b] {
+                band.share[v as usize] += rho * cross * length / 2.0;
+            }
+            band.measure.push(length);
+            band.volume += cross * length;
+        }
+        band
+    }
+
     /// Whether the band fits the current positions: `previous` are the previous layer's
     /// particles in `c`, `new` the new layer's positions. Every element must measure within
     /// [`JOIN_RANGE`] of its nominal measure (tets by signed volume, so none is inverted).

@@ -296,11 +296,15 @@ fn masses_satisfy_the_control_volume_identity_for_every_shape() {
         let next = Band::new(&shape, &section, H, RHO, 1);
         assert_eq!(first, next.share[..n].to_vec());
 
-        // The band forms: the first layer's mass is final, bit for bit.
+        // The band forms: measured at the actual positions (here the nominal ones up to
+        // rounding, nothing having moved but free flight), the first layer's mass changes
+        // only by rounding.
         let r = run(&mut s, &mut c, &[t1, after_layers(1.0)]);
         assert_eq!((r.layers, r.pieces), (1, 0), "{shape:?}");
         assert_eq!(r.tets + r.tris + r.segs, next.measure.len());
-        assert_eq!(c.particles.mass[..n], first[..]);
+        for (m, f) in c.particles.mass[..n].iter().zip(&first) {
+            assert!(rel(*m, *f) < 1e-12, "{shape:?}: {m} vs {f}");
+        }
         assert!(identity_error(&c) < 1e-9, "{shape:?} after one band");
 
         // Fully formed bands: m = ρ W_n for every particle, including the leading layer,
@@ -313,15 +317,14 @@ fn masses_satisfy_the_control_volume_identity_for_every_shape() {
         let band = Band::new(&shape, &section, H, RHO, 5);
         let held: Vec<f64> = lead.iter().map(|&i| c.particles.mass[i]).collect();
         let downstream = Band::new(&shape, &section, H, RHO, 4);
-        assert_eq!(held, downstream.share[n..].to_vec());
+        for (h, d) in held.iter().zip(&downstream.share[n..]) {
+            assert!(rel(*h, *d) < 1e-12, "downstream share {h} vs {d}");
+        }
         let r = run(&mut s, &mut c, &[t[1], after_layers(5.0)]);
         assert_eq!(r.pieces, 0);
         for (j, &i) in lead.iter().enumerate() {
-            assert_eq!(
-                c.particles.mass[i],
-                held[j] + band.share[j],
-                "upstream share"
-            );
+            let want = held[j] + band.share[j];
+            assert!(rel(c.particles.mass[i], want) < 1e-12, "upstream share");
         }
         assert!(identity_error(&c) < 1e-9);
     }
@@ -409,8 +412,11 @@ fn emission_does_not_depend_on_how_time_is_chopped() {
         (c2.tets.clone(), c2.tris.clone())
     );
     assert_eq!(c1.segs, c2.segs);
-    // Masses are the same bits particle by particle; totals agree to rounding.
-    assert_eq!(c1.particles.mass, c2.particles.mass);
+    // Masses agree particle by particle to rounding (bands are measured at positions that
+    // differ by rounding between the two ways of stepping); totals too.
+    for (a, b) in c1.particles.mass.iter().zip(&c2.particles.mass) {
+        assert!(rel(*a, *b) < 1e-12, "{a} vs {b}");
+    }
     assert!(rel(r1.mass, r2.mass) < 1e-12 && rel(r1.volume, r2.volume) < 1e-12);
     assert!(rel(c1.particles.total_mass(), c2.particles.total_mass()) < 1e-12);
     // Free flight in one call puts particles where drifting between calls does.

@@ -34,6 +34,9 @@ pub const FILAMENT_MEMBRANE_FACTOR: f64 = 1.0;
 /// Relative diagonal added on tet-vertex DOFs of the projection (see [`project_with_target`]).
 pub const PRESSURE_REGULARIZATION: f64 = 1e-9;
 
+/// Largest fraction of a particle's volume the volume correction removes in one step.
+pub const MAX_VOLUME_CORRECTION: f64 = 0.05;
+
 /// Stage 7: the projection. `target_divergence` (m³/s per DOF) is added to the right-hand
 /// side (fiber furrows, paper §7); `None` for zero.
 pub fn project(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(), StepError> {
@@ -143,6 +146,9 @@ pub fn project_with_target(
     // Volume correction: each tet-vertex DOF's control volume W_n is driven back to its rest
     // volume m/ρ over one step (a target divergence β (m/ρ − W_n)/Δt), so per-particle volume
     // does not drift; the free surface makes this well posed.
+    // The correction of one step is capped at MAX_VOLUME_CORRECTION of the particle's
+    // volume, so a large local error (a remeshing operation's density jump) is removed
+    // over several steps instead of by one violent impulse.
     let beta = sim.settings.volume_correction;
     if beta > 0.0 {
         let p = &sim.complex.particles;
@@ -151,7 +157,8 @@ pub fn project_with_target(
             let rest = p.mass[i] / p.density[i];
             let w = frame.volumes.w[i];
             if frame.volumes.tri_share[i] == 0.0 && frame.volumes.seg_share[i] == 0.0 {
-                rhs[d] += beta * (rest - w) / dt;
+                let cap = MAX_VOLUME_CORRECTION * w;
+                rhs[d] += (beta * (rest - w)).clamp(-cap, cap) / dt;
             }
             rhs_abs[d] += beta * (rest + w) / dt;
         }

@@ -90,9 +90,6 @@ pub fn run_huppert_with(
     s.contact.mu_ref = 1e-3;
     s.solver.relative_tolerance = 1e-9;
     s.remesh = remesh;
-    if remesh.is_some() {
-        s.volume_correction = 0.0;
-    }
     let mut sim = common::simulation(c, m, vec![canvas()], s);
     let volume = sim.volume().map_err(|e| e.to_string())?;
     let v0 = volume;

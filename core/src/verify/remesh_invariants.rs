@@ -55,9 +55,11 @@ const LINEAGE_TOL: f64 = 1e-12;
 /// Faults listed in full in the detail text (the rest are counted).
 const FAULTS_SHOWN: usize = 6;
 
-/// Operations that must not touch any particle.
-const PARTICLE_FREE: [&str; 6] = [
-    "flip",
+/// Operations that must not touch any particle. (A flip moves no particle but shifts
+/// control volume between its five vertices, so it moves mass among them to keep their
+/// densities: it is checked for unchanged positions only, and for exact mass and momentum
+/// like every operation.)
+const PARTICLE_FREE: [&str; 5] = [
     "flatten tet",
     "thin triangle",
     "cleanup",
@@ -572,6 +574,9 @@ fn run(seed: u64, tets: bool, steps: usize, speed: f64, st: &mut Stats) {
             }
             if PARTICLE_FREE.contains(&op) && (p.x != prev.2 || p.v != prev.3 || p.mass != prev.4) {
                 faults.push(at("the operation changed particles".to_string()));
+            }
+            if op == "flip" && p.x != prev.2 {
+                faults.push(at("the flip moved particles".to_string()));
             }
             prev = (m, q, p.x.clone(), p.v.clone(), p.mass.clone());
         };
