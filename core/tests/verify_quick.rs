@@ -86,13 +86,14 @@ fn remesh_invariants() {
     check("remesh-invariants");
 }
 
-/// The soak's structural checks (valid after every step, mass exact, no tet under 1°) are
-/// enforced; its volume drift (floor 0.1 %) is not yet met and only printed: without a
-/// pressure projection the per-particle volume imbalances that advection and collapses
-/// create turn into sheet thickness (λ ≥ 0 only adds volume), measured 0.5–0.8 %.
 #[test]
-fn remesh_soak_structure() {
-    check_results("remesh-soak", |name| name == "remesh-soak/structure");
+fn remesh_soak() {
+    check("remesh-soak");
+}
+
+#[test]
+fn pour_codims() {
+    check("pour-codims");
 }
 
 /// Cases that do not yet meet their tolerance, so are not enforced here; `furrow verify`
@@ -100,11 +101,7 @@ fn remesh_soak_structure() {
 /// rim tets into slivers within ~2–3 t0, too short a window for the 1/8 ± 0.01 exponent (it
 /// measures 0.10–0.11 at 16–32 cells; the prefactor is within 2 %). Adaptive remeshing
 /// (issue 3, `huppert-remeshed`) is what lets the run reach the similarity regime.
-/// pour-codims: tets, triangles and segments all appear and mass is exact, but the volume
-/// drift (floor 0.5 %) measures 19 % in the quick variant: with remeshing the volume
-/// correction is off (see `simulation.volume_correction`), and the landing stream's
-/// compression is not recovered.
-const NOT_YET_MET: &[&str] = &["huppert", "pour-codims"];
+const NOT_YET_MET: &[&str] = &["huppert"];
 
 #[test]
 fn every_case_has_a_test() {

@@ -513,7 +513,7 @@ impl Simulation {
         }
 
         // 2. Thickness update on the fixed topology, then the shared operators.
-        let frame = self.measure()?;
+        let mut frame = self.measure()?;
         lap(&mut self.stage_times, "thickness");
 
         // 3. Viscosity from the shear rate of the current velocity.
@@ -534,7 +534,14 @@ impl Simulation {
             *v += dt * g;
         }
         if self.plan.contact {
+            let before = self.complex.particles.x.clone();
             self.resolve_contacts();
+            // Contact pushed penetrating particles out, which squashes their elements: the
+            // solves must see the geometry as it now is, or the projection could not correct
+            // the volume the push took until the next step.
+            if before != self.complex.particles.x {
+                frame = self.measure()?;
+            }
         }
         lap(&mut self.stage_times, "forces");
 
