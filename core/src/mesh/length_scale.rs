@@ -41,3 +41,60 @@ impl LengthScaleRules {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use super::*;
+    use crate::contact::SolidShape;
+    use crate::scene::build::{ShapeAttributes, add_filament, add_tet_block};
+
+    #[test]
+    fn codimension_and_solid_factors_set_the_length_scale() {
+        let mut c = Complex::default();
+        let attr = ShapeAttributes {
+            density: 1000.0,
+            length_scale: 1.0,
+            ..Default::default()
+        };
+        // A tet block on the floor z = 0, and a filament high above it.
+        add_tet_block(
+            &mut c,
+            DVec3::ZERO,
+            DVec3::splat(0.1),
+            [2; 3],
+            [false; 3],
+            attr,
+            &|_| true,
+        );
+        let n_block = c.particles.len();
+        let pts = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.1, 0.0, 1.0)];
+        add_filament(&mut c, &pts, 2, 1e-3, false, attr);
+        let floor = Solid::new(
+            "floor",
+            SolidShape::Plane {
+                normal: DVec3::Z,
+                offset: 0.0,
+            },
+        );
+        let rules = LengthScaleRules {
+            base: vec![0.02],
+            codim_factor: [1.0, 0.5, 0.25, 0.25],
+            near_solid_distance: 0.01,
+            near_solid_factor: 0.5,
+        };
+        let inc = Incidence::new(&c);
+        rules.apply(&mut c, &inc, &[floor], 0.0);
+        let h = &c.particles.length_scale;
+        for i in 0..n_block {
+            let near = c.particles.x[i].z < 0.01;
+            let want = if near { 0.01 } else { 0.02 };
+            assert_eq!(h[i], want, "tet particle {i} at z = {}", c.particles.x[i].z);
+        }
+        assert!(
+            h[n_block..].iter().all(|&x| x == 0.005),
+            "filament: base × 1/4"
+        );
+    }
+}
