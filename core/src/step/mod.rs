@@ -216,6 +216,10 @@ pub struct Simulation {
     precond_cache: Vec<(&'static str, crate::solve::SharedPreconditioner, u32)>,
 }
 
+/// Fraction of a tet's smallest altitude its vertices may travel relative to each other in
+/// one step when remeshing (see [`Simulation::cfl_dt`]).
+pub const INVERSION_GUARD: f64 = 0.5;
+
 /// Which stages a scene needs, from its materials, solids and elements.
 fn plan_for(
     complex: &Complex,
@@ -467,6 +471,10 @@ impl Simulation {
     /// The time step the CFL condition allows now: `cfl · h / max |v|` with h the shortest
     /// element edge (the smallest meshing length scale when there are only droplets),
     /// capped by `max_dt` (which also bounds the first step of a body starting from rest).
+    /// With remeshing on, also the inversion guard: no tet vertex may travel, relative to the
+    /// others, more than [`INVERSION_GUARD`] of the tet's smallest altitude in one step (the
+    /// remesher keeps tets well shaped, so this only bites on the few poor ones it is still
+    /// fixing; on a fixed topology a tet that flattens inverts whatever the step).
     pub fn cfl_dt(&self) -> f64 {
         let p = &self.complex.particles;
         let hmin = self
@@ -474,11 +482,28 @@ impl Simulation {
             .min_edge_length()
             .unwrap_or_else(|| p.length_scale.iter().copied().fold(f64::INFINITY, f64::min));
         let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
-        if vmax > 0.0 && hmin.is_finite() {
+        let mut dt = if vmax > 0.0 && hmin.is_finite() {
             (self.settings.cfl * hmin / vmax).min(self.settings.max_dt)
         } else {
             self.settings.max_dt
+        };
+        if self.settings.remesh.is_some() {
+            for tet in &self.complex.tets {
+                let x0 = p.x[tet[0] as usize];
+                let pos = tet.map(|v| x0 + self.complex.domain.delta(x0, p.x[v as usize]));
+                let mut rel = 0.0f64;
+                for i in 0..4 {
+                    for j in i + 1..4 {
+                        rel = rel.max((p.v[tet[i] as usize] - p.v[tet[j] as usize]).length());
+                    }
+                }
+                if rel > 0.0 {
+                    let alt = crate::mesh::quality::tet_min_altitude(pos);
+                    dt = dt.min(INVERSION_GUARD * alt / rel);
+                }
+            }
         }
+        dt
     }
 
     /// Advances by one step of at most `dt_limit` seconds; returns the Δt taken.
