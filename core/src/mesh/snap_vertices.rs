@@ -102,8 +102,21 @@ pub fn try_snap(ed: &mut MeshEditor, i: u32, j: u32, min_quality: f64) -> bool {
     let Some(x) = candidates.into_iter().find(|&x| valid(ed, x)) else {
         return false;
     };
+    // Densities before, so the merged particle and its neighbours keep them.
+    let mut group = ed.neighbours(i);
+    group.extend(ed.neighbours(j));
+    group.sort_unstable();
+    group.dedup();
+    let mut densities = ed.densities(&group);
+    let pair = {
+        let w = ed.control_volume(i) + ed.control_volume(j);
+        let m = mi + mj;
+        if w > 0.0 { m / w } else { 0.0 }
+    };
+    densities.push((i, pair));
     ed.replace_vertex(j, i);
     ed.absorb(i, j, x);
     ed.tidy_around(i);
+    ed.rebalance(&densities);
     true
 }
