@@ -38,6 +38,7 @@ pub fn run(
     let n_frames = (duration / interval - 1e-9).ceil() as usize;
     let mut lines = String::new();
     let tracks_lineage = sim.settings.remesh.is_some() || !sim.sources.is_empty();
+    sim.track_lineage = tracks_lineage;
     let mut previous_particles = sim.complex.particles.len();
     let stats_path = out.join("stats.jsonl");
     let mut emit = |sim: &mut furrow_core::step::Simulation, frame: usize| -> Result<FrameStats> {

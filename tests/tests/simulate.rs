@@ -399,3 +399,51 @@ fn duration_flag_overrides_scene() {
     let stats = check_output(&out, false, 0.005);
     assert_eq!(stats.len(), 2);
 }
+
+/// A remeshed scene: the demo glob with `[remesh]`, 0.1 s. Mass stays exact through the
+/// remeshing (`mass_error`), the stats count the operations, and every frame after the first
+/// has a `parents_NNNNN.json` with one entry per particle, indices into the previous frame's
+/// particles and weights summing to 1.
+#[test]
+fn remeshed_scene_writes_parents_and_stays_exact() {
+    let tmp = TempDir::new("remeshed_scene_writes_parents_and_stays_exact");
+    let demo = include_str!("../../assets/scenes/demo.toml")
+        .replace("duration = 0.5 ", "duration = 0.1 ")
+        .replace("[[solids]]", "[remesh]\n\n[[solids]]");
+    let scene = tmp.write("remeshed.toml", &demo);
+    let out = tmp.join("out");
+    let run = simulate(&tmp, &scene, &out);
+    run.assert_success();
+    let stats = read_stats(&out.join("stats.jsonl"));
+    assert_eq!(stats.len(), 3, "frames at 0, 0.05, 0.1 s");
+    let mut splits = 0;
+    for (f, s) in stats.iter().enumerate() {
+        assert!(s.num("mass_error") <= 1e-12, "{}", s.raw);
+        splits += s.json["remesh"]["splits"].as_u64().expect("remesh.splits");
+        if f == 0 {
+            assert!(!out.join("parents_00000.json").exists());
+            continue;
+        }
+        let text = std::fs::read_to_string(out.join(format!("parents_{f:05}.json"))).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).expect("parents file is JSON");
+        let parents = v["parents"].as_array().expect("parents array");
+        assert_eq!(
+            parents.len() as u64,
+            s.uint("particles"),
+            "one entry per particle"
+        );
+        let prev = stats[f - 1].uint("particles");
+        assert_eq!(v["previous_particles"].as_u64(), Some(prev));
+        for p in parents {
+            if let Some(i) = p.as_u64() {
+                assert!(i < prev);
+            } else {
+                let pairs = p.as_array().expect("an index or a list of pairs");
+                let sum: f64 = pairs.iter().map(|q| q[1].as_f64().unwrap()).sum();
+                assert!(pairs.iter().all(|q| q[0].as_u64().unwrap() < prev));
+                assert!((sum - 1.0).abs() < 1e-12, "weights sum to {sum}");
+            }
+        }
+    }
+    assert!(splits > 0, "the spreading glob was remeshed");
+}

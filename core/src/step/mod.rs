@@ -203,8 +203,12 @@ pub struct Simulation {
     pub emitted_mass: f64,
     /// Mass at the start (kg).
     pub initial_mass: f64,
+    /// Whether to keep [`Simulation::lineage`] (off by default: a long run that never takes
+    /// it would accumulate ever larger ancestor sets).
+    pub track_lineage: bool,
     /// Parents of every current particle in terms of the particles at the last
-    /// [`Simulation::take_lineage`] (new source particles have no parents).
+    /// [`Simulation::take_lineage`] (new source particles have no parents); kept only with
+    /// `track_lineage`.
     pub lineage: Lineage,
     /// Remeshing operations since the last [`Simulation::take_remesh_report`].
     pub remesh_report: RemeshReport,
@@ -314,6 +318,7 @@ impl Simulation {
             sources: Vec::new(),
             emitted_mass: 0.0,
             initial_mass,
+            track_lineage: false,
             lineage: Lineage::identity(n),
             remesh_report: RemeshReport::default(),
             topology,
@@ -367,9 +372,11 @@ impl Simulation {
         }
         let n1 = self.complex.particles.len();
         // New source particles have no parents; caches grow with neutral values.
-        self.lineage
-            .parents
-            .extend((n0..n1).map(|_| Parents::Mixed(Vec::new())));
+        if self.track_lineage {
+            self.lineage
+                .parents
+                .extend((n0..n1).map(|_| Parents::Mixed(Vec::new())));
+        }
         self.viscosity.resize(n1, 0.0);
         self.shear_rate.resize(n1, 0.0);
         if changed {
@@ -402,7 +409,9 @@ impl Simulation {
                 for src in &mut self.sources {
                     src.remap(&map);
                 }
-                self.lineage = lin.compose(&self.lineage);
+                if self.track_lineage {
+                    self.lineage = lin.compose(&self.lineage);
+                }
             }
         }
         if changed {
