@@ -120,7 +120,8 @@ pub fn run_soak(cells: usize, steps: usize, seed: u64) -> SoakRun {
     run
 }
 
-/// The `remesh-soak` case: full = 20k particles for 10,000 steps; quick = 1.4k for 200.
+/// The `remesh-soak` case: full = 21.5k particles for 10,000 steps (about two hours on a
+/// 2-core machine: 0.6–0.8 s a step at ~180k tets); quick = 1.3k for 200 (5 s).
 pub fn case(quick: bool) -> Vec<CaseResult> {
     let (cells, steps) = if quick { (12, 200) } else { (33, 10_000) };
     let run = run_soak(cells, steps, 2015);
