@@ -44,6 +44,36 @@ fn unlink(list: &mut Vec<u32>, e: u32) {
     }
 }
 
+/// Appends element `e` to one element list and links it from its vertices.
+fn add<const K: usize>(
+    elems: &mut Vec<[u32; K]>,
+    alive: &mut Vec<bool>,
+    incident: &mut [Vec<u32>],
+    e: [u32; K],
+) -> u32 {
+    let id = elems.len() as u32;
+    elems.push(e);
+    alive.push(true);
+    for &v in &e {
+        incident[v as usize].push(id);
+    }
+    id
+}
+
+/// Marks element `id` of one list dead and unlinks it from its vertices (once).
+fn remove<const K: usize>(
+    elems: &[[u32; K]],
+    alive: &mut [bool],
+    incident: &mut [Vec<u32>],
+    id: u32,
+) {
+    if std::mem::replace(&mut alive[id as usize], false) {
+        for v in elems[id as usize] {
+            unlink(&mut incident[v as usize], id);
+        }
+    }
+}
+
 impl MeshEditor {
     /// Opens `complex` for editing.
     pub fn new(complex: Complex) -> Self {
@@ -141,62 +171,47 @@ impl MeshEditor {
 
     /// Adds a tet (the caller guarantees positive orientation); returns its index.
     pub fn add_tet(&mut self, t: [u32; 4]) -> u32 {
-        let id = self.complex.tets.len() as u32;
-        self.complex.tets.push(t);
-        self.tet_alive.push(true);
-        for &v in &t {
-            self.vtet[v as usize].push(id);
-        }
-        id
+        add(
+            &mut self.complex.tets,
+            &mut self.tet_alive,
+            &mut self.vtet,
+            t,
+        )
     }
 
     /// Adds a free triangle; returns its index.
     pub fn add_tri(&mut self, f: [u32; 3]) -> u32 {
-        let id = self.complex.tris.len() as u32;
-        self.complex.tris.push(f);
-        self.tri_alive.push(true);
-        for &v in &f {
-            self.vtri[v as usize].push(id);
-        }
-        id
+        add(
+            &mut self.complex.tris,
+            &mut self.tri_alive,
+            &mut self.vtri,
+            f,
+        )
     }
 
     /// Adds a free segment; returns its index.
     pub fn add_seg(&mut self, s: [u32; 2]) -> u32 {
-        let id = self.complex.segs.len() as u32;
-        self.complex.segs.push(s);
-        self.seg_alive.push(true);
-        for &v in &s {
-            self.vseg[v as usize].push(id);
-        }
-        id
+        add(
+            &mut self.complex.segs,
+            &mut self.seg_alive,
+            &mut self.vseg,
+            s,
+        )
     }
 
     /// Removes tet `t`.
     pub fn remove_tet(&mut self, t: u32) {
-        if std::mem::replace(&mut self.tet_alive[t as usize], false) {
-            for v in self.complex.tets[t as usize] {
-                unlink(&mut self.vtet[v as usize], t);
-            }
-        }
+        remove(&self.complex.tets, &mut self.tet_alive, &mut self.vtet, t);
     }
 
     /// Removes triangle `f`.
     pub fn remove_tri(&mut self, f: u32) {
-        if std::mem::replace(&mut self.tri_alive[f as usize], false) {
-            for v in self.complex.tris[f as usize] {
-                unlink(&mut self.vtri[v as usize], f);
-            }
-        }
+        remove(&self.complex.tris, &mut self.tri_alive, &mut self.vtri, f);
     }
 
     /// Removes segment `s`.
     pub fn remove_seg(&mut self, s: u32) {
-        if std::mem::replace(&mut self.seg_alive[s as usize], false) {
-            for v in self.complex.segs[s as usize] {
-                unlink(&mut self.vseg[v as usize], s);
-            }
-        }
+        remove(&self.complex.segs, &mut self.seg_alive, &mut self.vseg, s);
     }
 
     /// Replaces vertex `old` by `new` in every element of `old` (elements that would then

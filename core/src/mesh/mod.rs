@@ -173,8 +173,13 @@ fn edges(ed: &MeshEditor) -> Vec<(f64, u32, u32)> {
     for e in out.iter_mut() {
         e.0 = ed.edge(e.1, e.2).length();
     }
-    out.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    out.sort_by(by_key_then_ids);
     out
+}
+
+/// Orders (key, a, b) by key, then by the particle indices, so ties break deterministically.
+pub(crate) fn by_key_then_ids(x: &(f64, u32, u32), y: &(f64, u32, u32)) -> std::cmp::Ordering {
+    x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2))
 }
 
 /// Tries to collapse edge (a, b) in the preferred direction (the survivor is the boundary
@@ -259,7 +264,7 @@ pub fn remesh_observed(
         .map(|(len, a, b)| (len / ed.mean_h(&[a, b]), a, b))
         .filter(|e| e.0 > s.c_split)
         .collect();
-    long.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    long.sort_by(|x, y| by_key_then_ids(&(-x.0, x.1, x.2), &(-y.0, y.1, y.2)));
     for (_, a, b) in long {
         if !ed.is_dead(a) && !ed.is_dead(b) && ed.adjacent(a, b) {
             split_edge::split_edge(&mut ed, a, b);
@@ -305,7 +310,7 @@ pub fn remesh_observed(
                 es.push((ed.edge(tt[i], tt[j]).length(), tt[i], tt[j]));
             }
         }
-        es.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+        es.sort_by(by_key_then_ids);
         let lim_q = CollapseLimits {
             c_split: s.c_split,
             min_quality: 0.0,

@@ -70,7 +70,7 @@ pub fn close_pairs(domain: &Domain, ids: &[u32], x: &[DVec3], radius: f64) -> Ve
             }
         }
     }
-    out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    out.sort_by(super::by_key_then_ids);
     out
 }
 

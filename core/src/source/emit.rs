@@ -70,8 +70,7 @@ impl Source {
         });
         let band = previous.as_ref().and_then(|l| {
             let band = Band::new(&shape, &section, self.spacing, self.density, k);
-            band.fits(c, &l.particles, &xs)
-                .then(|| band.at_positions(c, &l.particles, &xs, self.density, shape.thickness()))
+            band.fits(c, &l.particles, &xs, self.density, shape.thickness())
         });
 
         let rho = self.density;

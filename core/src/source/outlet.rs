@@ -305,28 +305,21 @@ impl Band {
     /// Whether the band fits the current positions: `previous` are the previous layer's
     /// particles in `c`, `new` the new layer's positions. Every element must measure within
     /// [`JOIN_RANGE`] of its nominal measure (tets by signed volume, so none is inverted).
-    pub fn fits(&self, c: &Complex, previous: &[u32], new: &[DVec3]) -> bool {
-        let x = |v: u32| {
-            let v = v as usize;
-            if v < self.n {
-                c.particles.x[previous[v] as usize]
-            } else {
-                new[v - self.n]
-            }
-        };
-        let d = |a: u32, b: u32| c.domain.delta(x(a), x(b));
-        let actual = self
-            .tets
-            .iter()
-            .map(|&[a, b, cc, e]| geometry::tet_signed_volume(d(a, b), d(a, cc), d(a, e)))
-            .chain(
-                self.tris
-                    .iter()
-                    .map(|&[a, b, cc]| 0.5 * d(a, b).cross(d(a, cc)).length()),
-            )
-            .chain(self.segs.iter().map(|&[a, b]| d(a, b).length()));
+    /// Returns the band measured there ([`Band::at_positions`]) when it fits.
+    pub fn fits(
+        &self,
+        c: &Complex,
+        previous: &[u32],
+        new: &[DVec3],
+        rho: f64,
+        lambda: f64,
+    ) -> Option<Band> {
+        let actual = self.at_positions(c, previous, new, rho, lambda);
         actual
+            .measure
+            .iter()
             .zip(&self.measure)
-            .all(|(m, &nominal)| m >= JOIN_RANGE.0 * nominal && m <= JOIN_RANGE.1 * nominal)
+            .all(|(&m, &nominal)| m >= JOIN_RANGE.0 * nominal && m <= JOIN_RANGE.1 * nominal)
+            .then_some(actual)
     }
 }

@@ -379,11 +379,12 @@ impl Simulation {
         }
         self.viscosity.resize(n1, 0.0);
         self.shear_rate.resize(n1, 0.0);
-        if changed {
-            self.topology.incidence = Incidence::new(&self.complex);
-        }
         if let Some(rs) = self.settings.remesh {
             if let Some(rules) = &self.settings.length_scale {
+                // The rules need the codimension of what the sources just added.
+                if changed {
+                    self.topology.incidence = Incidence::new(&self.complex);
+                }
                 rules.apply(
                     &mut self.complex,
                     &self.topology.incidence,
