@@ -39,6 +39,7 @@
 
 pub mod complex;
 pub mod contact;
+pub mod immersed;
 pub mod mesh;
 pub mod ops;
 pub mod output;

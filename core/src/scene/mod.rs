@@ -29,6 +29,7 @@
 //! The full reference is `docs/scene-format.md`.
 
 pub mod build;
+pub mod canvas_paint;
 pub mod remesh_spec;
 pub mod spec;
 

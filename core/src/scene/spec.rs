@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use glam::DVec3;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::build::{self, ShapeAttributes};
 use crate::complex::{Complex, Domain};
@@ -131,43 +131,58 @@ fn d_max_friction() -> f64 {
 }
 
 /// `[[materials]]`: a preset, or a viscosity law with its parameters.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSpec {
     /// Name shapes refer to.
     pub name: String,
     /// A preset name (`furrow_core::rheology::preset_names`); other keys override it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
     /// Viscosity law: "newtonian" (mu), "carreau-yasuda" (mu0, mu_inf, lambda, alpha, n) or
     /// "bingham" (mu0, mu_inf, gamma_c, q, optional tau0). Overrides a preset's law.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
     /// Newtonian viscosity (Pa·s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mu: Option<f64>,
     /// Low-shear viscosity μ0 (Pa·s); also accepted as `mu_low_shear`.
     #[serde(alias = "mu_low_shear")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mu0: Option<f64>,
     /// High-shear viscosity μ∞ (Pa·s); also accepted as `mu_high_shear`.
     #[serde(alias = "mu_high_shear")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mu_inf: Option<f64>,
     /// Carreau–Yasuda Λ (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lambda: Option<f64>,
     /// Carreau–Yasuda α.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alpha: Option<f64>,
     /// Carreau–Yasuda n.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub n: Option<f64>,
     /// Bingham critical shear rate γ̇c (1/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gamma_c: Option<f64>,
     /// Bingham exponent q.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub q: Option<f64>,
     /// Bingham τ0 (defaults to the continuous value).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tau0: Option<f64>,
     /// Density (kg/m³).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density: Option<f64>,
     /// c of e^(−cT).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub temperature_coefficient: Option<f64>,
     /// Thermal conductivity κ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub conductivity: Option<f64>,
     /// Base friction coefficient μ_f0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction: Option<f64>,
 }
 
