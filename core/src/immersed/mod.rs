@@ -19,3 +19,61 @@ pub struct Capsule {
     /// Radius (m).
     pub radius: f64,
 }
+
+pub mod capsule_grid;
+pub mod ib_forces;
+pub mod target_divergence;
+pub mod volume_diffusion;
+
+pub use ib_forces::IbReport;
+pub use volume_diffusion::DiffusionReport;
+
+/// Parameters of the fiber → fluid coupling (paper §7; BRIEF §10.2–10.4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImmersedSettings {
+    /// Width h_IB (m) of the band outside a capsule where the smoothed delta falls from 1 to 0.
+    pub band: f64,
+    /// β_t ∈ [0, 1]: fraction of the non-radial relative velocity removed inside a capsule.
+    pub tangential_drag: f64,
+    /// γ_div ∈ [0, 1] of the target divergence `γ_div V_disp/Δt` (0 = off).
+    pub target_divergence: f64,
+    /// Gauss–Seidel sweeps of the volume diffusion under fibers (0 = off).
+    pub diffusion_sweeps: usize,
+    /// Thinnest film (m) the diffusion leaves under a fiber pressed onto the solid.
+    pub min_film: f64,
+}
+
+impl Default for ImmersedSettings {
+    /// h_IB = 50 µm, β_t = 0.5, γ_div = 1, 8 sweeps, 1 µm floor film.
+    fn default() -> Self {
+        ImmersedSettings {
+            band: 5e-5,
+            tangential_drag: 0.5,
+            target_divergence: 1.0,
+            diffusion_sweeps: 8,
+            min_film: 1e-6,
+        }
+    }
+}
+
+/// The immersed bodies of the current step and how they act.
+#[derive(Clone, Debug, Default)]
+pub struct Immersed {
+    /// The capsules for the next step (set by whoever drives them before each step).
+    pub capsules: Vec<Capsule>,
+    /// Coupling parameters.
+    pub settings: ImmersedSettings,
+    /// What the last step's stages did.
+    pub last: ImmersedReport,
+}
+
+/// The coupling stages' figures for one step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ImmersedReport {
+    /// Immersed-boundary forces.
+    pub forces: IbReport,
+    /// Σ target divergence over DOFs (m³/s).
+    pub target_divergence: f64,
+    /// Volume diffusion.
+    pub diffusion: DiffusionReport,
+}

@@ -17,6 +17,7 @@ use crate::complex::mutation::{Lineage, Parents};
 use crate::complex::volumes::ElementGeometry;
 use crate::complex::{Complex, ControlVolumes, DofMap, Incidence};
 use crate::contact::{self, ContactSettings, Solid};
+use crate::immersed::{Immersed, ImmersedReport, ImmersedSettings};
 use crate::mesh::length_scale::LengthScaleRules;
 use crate::mesh::{RemeshReport, RemeshSettings};
 use crate::ops::gradient::GradientKind;
@@ -38,6 +39,9 @@ pub struct StagePlan {
     pub contact: bool,
     /// Pressure projection (there are tets, sheets or filaments).
     pub pressure: bool,
+    /// Fiber coupling: immersed-boundary forces, target divergence, volume diffusion
+    /// (something immersed is attached, [`Simulation::with_immersed`]).
+    pub immersed: bool,
 }
 
 /// Direct (faer Cholesky) or iterative (PCG) linear solves.
@@ -199,7 +203,8 @@ pub struct Simulation {
     pub solve_stats: SolveStats,
     /// Fluid sources (emitters); they add particles and elements after advection.
     pub sources: Vec<Source>,
-    /// Mass emitted by the sources so far (kg).
+    /// Mass added since the start (kg): emitted by the sources, or placed with
+    /// [`Simulation::add_material`].
     pub emitted_mass: f64,
     /// Mass at the start (kg).
     pub initial_mass: f64,
@@ -212,6 +217,8 @@ pub struct Simulation {
     pub lineage: Lineage,
     /// Remeshing operations since the last [`Simulation::take_remesh_report`].
     pub remesh_report: RemeshReport,
+    /// Thin bodies (brush fibers) acting on the paint, if any.
+    pub immersed: Option<Immersed>,
     topology: Topology,
     warm_pressure: Vec<f64>,
     warm: viscosity::WarmStarts,
@@ -248,6 +255,7 @@ fn plan_for(
         heat: has_elements && any(&|m| m.conductivity > 0.0),
         contact: !solids.is_empty(),
         pressure: has_elements,
+        immersed: false,
     }
 }
 
@@ -321,6 +329,7 @@ impl Simulation {
             track_lineage: false,
             lineage: Lineage::identity(n),
             remesh_report: RemeshReport::default(),
+            immersed: None,
             topology,
             warm_pressure: Vec::new(),
             warm: viscosity::WarmStarts::default(),
@@ -346,6 +355,65 @@ impl Simulation {
             !self.sources.is_empty(),
         );
         self
+    }
+
+    /// Attaches the fiber coupling (paper §7): from now on each step applies the
+    /// immersed-boundary forces of `immersed.capsules` (set them before every step), their
+    /// target divergence in the projection and the volume diffusion under them.
+    pub fn with_immersed(mut self, settings: ImmersedSettings) -> Self {
+        self.immersed = Some(Immersed {
+            settings,
+            ..Immersed::default()
+        });
+        self.plan.immersed = true;
+        self
+    }
+
+    /// Adds fluid from outside the time step (paint placed on the canvas between strokes):
+    /// `add` may only append particles and elements. The new particles have no parents;
+    /// caches, topology and the stage plan follow; the added mass is counted in
+    /// [`Simulation::emitted_mass`]. An invalid result is an error and nothing is kept.
+    pub fn add_material<R>(&mut self, add: impl FnOnce(&mut Complex) -> R) -> Result<R, StepError> {
+        let n0 = self.complex.particles.len();
+        let m0 = self.complex.particles.total_mass();
+        let mut complex = self.complex.clone();
+        let out = add(&mut complex);
+        let appended = complex.particles.len() >= n0
+            && complex.tets.starts_with(&self.complex.tets)
+            && complex.tris.starts_with(&self.complex.tris)
+            && complex.segs.starts_with(&self.complex.segs);
+        let invalid = |what: String| StepError::Geometry {
+            step: self.step_index,
+            time: self.time,
+            stage: "add material",
+            what,
+        };
+        if !appended {
+            return Err(invalid("added material changed existing elements".into()));
+        }
+        complex.validate().map_err(|e| invalid(e.to_string()))?;
+        self.complex = complex;
+        let n1 = self.complex.particles.len();
+        self.emitted_mass += self.complex.particles.total_mass() - m0;
+        if self.track_lineage {
+            self.lineage
+                .parents
+                .extend((n0..n1).map(|_| Parents::Mixed(Vec::new())));
+        }
+        self.viscosity.resize(n1, 0.0);
+        self.shear_rate.resize(n1, 0.0);
+        self.contact.resize(n1, ContactState::Free);
+        self.topology.incidence = Incidence::new(&self.complex);
+        self.topology.dofs = DofMap::new(&self.complex, &self.topology.incidence);
+        let immersed = self.plan.immersed;
+        self.plan = plan_for(
+            &self.complex,
+            &self.materials,
+            &self.solids,
+            !self.sources.is_empty(),
+        );
+        self.plan.immersed = immersed;
+        Ok(out)
     }
 
     /// The lineage since the last call (and restarts it): every particle's parents among
@@ -580,6 +648,13 @@ impl Simulation {
         }
         lap(&mut self.stage_times, "forces");
 
+        // 5b. Fiber forces (immersed boundary, paper §7), after friction.
+        let mut coupling = ImmersedReport::default();
+        if self.plan.immersed {
+            coupling.forces = self.immersed_forces(dt);
+            lap(&mut self.stage_times, "fibers");
+        }
+
         // 6. Semi-implicit viscosity.
         if self.plan.viscosity {
             viscosity::apply_viscosity(self, &frame, dt)?;
@@ -588,8 +663,19 @@ impl Simulation {
 
         // 7. Pressure projection.
         if self.plan.pressure {
-            pressure::project(self, &frame, dt)?;
+            let target = self.fiber_target_divergence(dt);
+            coupling.target_divergence = target.as_ref().map_or(0.0, |r| r.iter().sum());
+            pressure::project_with_target(self, &frame, dt, target.as_deref())?;
             lap(&mut self.stage_times, "pressure");
+        }
+
+        // 8. Volume diffusion under fibers (paper §7).
+        if self.plan.immersed {
+            coupling.diffusion = self.fiber_volume_diffusion();
+            lap(&mut self.stage_times, "volume diffusion");
+            if let Some(im) = &mut self.immersed {
+                im.last = coupling;
+            }
         }
 
         self.check_finite("pressure")?;
@@ -623,7 +709,10 @@ impl Simulation {
                     let vt = rel - rel.dot(normal) * normal;
                     if vt.length() <= 1e-12 * (1.0 + vs.length()) {
                         p.v[i] = vs;
-                        ContactState::Stuck { velocity: vs }
+                        ContactState::Stuck {
+                            normal,
+                            velocity: vs,
+                        }
                     } else {
                         ContactState::Sliding {
                             normal,
@@ -633,6 +722,74 @@ impl Simulation {
                 }
             };
         }
+    }
+
+    fn immersed_forces(&mut self, dt: f64) -> crate::immersed::IbReport {
+        let Some(im) = &self.immersed else {
+            return Default::default();
+        };
+        if im.capsules.is_empty() {
+            return Default::default();
+        }
+        let grid = crate::immersed::capsule_grid::CapsuleGrid::new(&im.capsules, im.settings.band);
+        let p = &mut self.complex.particles;
+        crate::immersed::ib_forces::apply_ib_forces(
+            &p.x,
+            &mut p.v,
+            &p.mass,
+            &mut self.contact,
+            &im.capsules,
+            &grid,
+            &im.settings,
+            dt,
+        )
+    }
+
+    /// The target divergence of the fibers, and the release of the films they press: a
+    /// vertex of a pressed triangle that static friction held slides for the projection
+    /// (the fiber's load makes the film flow; friction applies again next step).
+    fn fiber_target_divergence(&mut self, dt: f64) -> Option<Vec<f64>> {
+        let im = self.immersed.as_ref()?;
+        let r = crate::immersed::target_divergence::target_divergence(
+            &self.complex,
+            &self.topology.dofs,
+            &self.contact,
+            &im.capsules,
+            &im.settings,
+            dt,
+        )?;
+        for (f, tri) in self.complex.tris.iter().enumerate() {
+            if r[self.topology.dofs.tri(f as u32) as usize] > 0.0 {
+                for &i in tri {
+                    if let ContactState::Stuck { normal, velocity } = self.contact[i as usize] {
+                        self.contact[i as usize] = ContactState::Sliding { normal, velocity };
+                    }
+                }
+            }
+        }
+        Some(r)
+    }
+
+    fn fiber_volume_diffusion(&mut self) -> crate::immersed::DiffusionReport {
+        let Some(im) = &self.immersed else {
+            return Default::default();
+        };
+        let n = self.complex.particles.len();
+        let mut scratch;
+        let lineage = if self.track_lineage {
+            &mut self.lineage
+        } else {
+            scratch = Lineage::identity(n);
+            &mut scratch
+        };
+        crate::immersed::volume_diffusion::diffuse_volume(
+            &mut self.complex,
+            &self.topology.incidence,
+            &self.contact,
+            &im.capsules,
+            &im.settings,
+            lineage,
+        )
     }
 
     /// The error for a system that could not be assembled (a non-finite coefficient).

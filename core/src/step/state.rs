@@ -17,6 +17,8 @@ pub enum ContactState {
     /// Static friction holds: the particle moves with the solid for the rest of the step
     /// (a Dirichlet value in the viscosity solve, fully filtered in the projection).
     Stuck {
+        /// Outward unit normal of the solid.
+        normal: DVec3,
         /// The solid's velocity at the contact point.
         velocity: DVec3,
     },

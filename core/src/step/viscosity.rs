@@ -78,7 +78,7 @@ pub fn fixed_dofs(sim: &Simulation) -> (Vec<bool>, Vec<DVec3>) {
     let mut fixed = vec![false; dofs.len];
     let mut val = vec![DVec3::ZERO; dofs.len];
     let stuck = |i: u32| match sim.contact[i as usize] {
-        ContactState::Stuck { velocity } => Some(velocity),
+        ContactState::Stuck { velocity, .. } => Some(velocity),
         _ => None,
     };
     for d in 0..dofs.len {
@@ -196,7 +196,7 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
         }
     }
     for (i, c) in sim.contact.iter().enumerate() {
-        if let ContactState::Stuck { velocity } = c {
+        if let ContactState::Stuck { velocity, .. } = c {
             pm.v[i] = *velocity;
         }
     }
