@@ -5,4 +5,6 @@
 //! diffusion under fibers. It talks to the simulator only through furrow-core's public
 //! coupling interface; core never depends on it.
 //!
-//! This crate is empty until the brush issue lands: nothing here pretends to work yet.
+//! - [`stroke`]: stroke files (versioned JSON of pen samples and brush/paint events),
+//!   strict parsing with JSON-path errors, writing, version migration, the event timeline.
+pub mod stroke;
