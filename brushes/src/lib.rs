@@ -7,4 +7,8 @@
 //!
 //! - [`stroke`]: stroke files (versioned JSON of pen samples and brush/paint events),
 //!   strict parsing with JSON-path errors, writing, version migration, the event timeline.
+//! - [`driver`]: the brush handle's pose at any simulation time, interpolated from a stroke
+//!   file's samples (pressure → press depth, tilt and twist → orientation, lifts between
+//!   strokes).
+pub mod driver;
 pub mod stroke;
