@@ -90,7 +90,7 @@ pub struct Timeline {
 impl Timeline {
     /// Resolves `file`'s timeline, checking time order, brush ids and reloads. Assumes the
     /// static checks passed (finite times).
-    pub fn build(file: &StrokeFile) -> Result<Timeline, StrokeError> {
+    pub(crate) fn build(file: &StrokeFile) -> Result<Timeline, StrokeError> {
         let mut entries = Vec::new();
         let mut strokes = Vec::new();
         let mut cursor = 0.0_f64;

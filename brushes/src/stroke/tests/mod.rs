@@ -4,6 +4,7 @@
 mod errors;
 mod examples;
 mod migrate;
+mod mutations;
 mod random;
 mod roundtrip;
 mod schema;
