@@ -141,6 +141,7 @@ pub fn apply_ib_forces(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::immersed::capsule_grid::closest_on_segment;
 
     fn settings() -> ImmersedSettings {
         ImmersedSettings {
