@@ -2,10 +2,13 @@
 //!
 //! - `furrow simulate [SCENE] --out DIR`: run a scene file (or the embedded demo) and write
 //!   VTK frames and `stats.jsonl`.
+//! - `furrow replay [STROKES] --out DIR [--stats FILE]`: replay a stroke file (or the
+//!   embedded demo) headlessly: paint and fiber VTK frames, parents and `stats.jsonl`.
 //! - `furrow verify [--quick] [--json] [--case NAME]`: the closed-form verification cases.
 //! - `furrow bench [--json]`: work–precision tables, solver and stage timings.
 
 mod bench;
+mod replay;
 mod simulate;
 mod verify;
 
@@ -33,6 +36,30 @@ enum Command {
         #[arg(long, short, default_value = "furrow-out")]
         out: PathBuf,
         /// Override the scene's duration (s).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Do not write VTK frames (statistics only).
+        #[arg(long)]
+        no_frames: bool,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Replay a stroke file (JSON) headlessly and write VTK frames of the paint and the brush
+    /// fibers and stats.jsonl; with no STROKES, replay the embedded demo.
+    Replay {
+        /// Stroke file; omitted = the embedded demo (assets/strokes/demo.json).
+        strokes: Option<PathBuf>,
+        /// Output directory (created if missing); default furrow-out unless --stats is given.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write the final statistics alone (one JSON object) to this file.
+        #[arg(long)]
+        stats: Option<PathBuf>,
+        /// Paint meshing length scale in metres (default 0.5 mm).
+        #[arg(long)]
+        spacing: Option<f64>,
+        /// Stop at this simulated time (s) instead of the end of the file.
         #[arg(long)]
         duration: Option<f64>,
         /// Do not write VTK frames (statistics only).
@@ -78,6 +105,29 @@ fn main() -> ExitCode {
             no_frames,
             quiet,
         } => simulate::run(scene.as_deref(), &out, duration, !no_frames, quiet),
+        Command::Replay {
+            strokes,
+            out,
+            stats,
+            spacing,
+            duration,
+            no_frames,
+            quiet,
+        } => {
+            let out = match (&out, &stats) {
+                (None, None) => Some(PathBuf::from("furrow-out")),
+                _ => out,
+            };
+            replay::run(replay::ReplayArgs {
+                strokes: strokes.as_deref(),
+                out: out.as_deref(),
+                stats: stats.as_deref(),
+                frames: !no_frames,
+                spacing,
+                duration,
+                quiet,
+            })
+        }
         Command::Verify { quick, json, case } => verify::run(quick, json, case.as_deref()),
         Command::Bench { json, quick, only } => bench::run(json, quick, only.as_deref()),
     };
