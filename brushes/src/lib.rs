@@ -6,3 +6,7 @@
 //! coupling interface; core never depends on it.
 //!
 //! This crate is empty until the brush issue lands: nothing here pretends to work yet.
+
+pub mod brush;
+pub mod fiber;
+pub mod verify;

@@ -1,0 +1,49 @@
+//! Verification cases of the brush fibers, in the form of furrow-core's cases
+//! ([`furrow_core::verify::Case`], [`CaseResult`]), for `furrow verify` to list beside
+//! core's. `quick` variants run in the cargo test suite.
+//!
+//! * `fiber-deflection` ([`deflection`]): static cantilever sag under gravity against
+//!   w L⁴ / (8 E I), with the discrete convergence at N = 10, 20, 40.
+//! * `fiber-energy` ([`energy`], [`drag`]): energy conservation to the integrator's order
+//!   (θ = ½ and θ = 1), monotone loss with damping, and every brush preset dragged over the
+//!   canvas at up to 1 m/s with Δt = 1 ms without blowing up.
+
+pub mod deflection;
+pub mod drag;
+pub mod energy;
+
+use furrow_core::verify::{Case, CaseResult};
+
+/// The brush cases, in the order they run.
+pub const CASES: &[Case] = &[
+    Case {
+        name: "fiber-deflection",
+        run: deflection::fiber_deflection,
+    },
+    Case {
+        name: "fiber-energy",
+        run: energy::fiber_energy,
+    },
+];
+
+/// Runs every brush case.
+pub fn cases(quick: bool) -> Vec<CaseResult> {
+    CASES.iter().flat_map(|c| (c.run)(quick)).collect()
+}
+
+/// Runs the named brush case (or all when `None`); an unknown name lists the known ones.
+pub fn run(name: Option<&str>, quick: bool) -> Result<Vec<CaseResult>, String> {
+    match name {
+        None => Ok(cases(quick)),
+        Some(n) => CASES
+            .iter()
+            .find(|c| c.name == n)
+            .map(|c| (c.run)(quick))
+            .ok_or_else(|| {
+                format!(
+                    "unknown case '{n}'; known brush cases: {}",
+                    CASES.iter().map(|c| c.name).collect::<Vec<_>>().join(", ")
+                )
+            }),
+    }
+}
