@@ -8,7 +8,7 @@ use glam::{DMat3, DVec3};
 use super::Integrator;
 use super::banded::BandMatrix;
 use super::chain::{CLAMPED, Fiber};
-use super::springs::{EdgeBlock, STENCIL, Tangent, edge_blocks};
+use super::springs::{EdgeBlock, STENCIL, edge_blocks};
 
 /// The linear system of one iterate.
 pub(crate) struct Assembly {
@@ -126,12 +126,13 @@ pub(crate) fn assemble(
     asm
 }
 
-/// The matrix J for the free particles of `fiber` at its current state (for tests and
-/// diagnostics): dense, row-major, 3(N − 1) × 3(N − 1).
-pub fn system_matrix(fiber: &Fiber, dt: f64, integrator: &Integrator) -> Vec<Vec<f64>> {
+/// The matrix J for the free particles of `fiber` at its current state, without canvas:
+/// dense, row-major, 3(N − 1) × 3(N − 1).
+#[cfg(test)]
+pub(crate) fn system_matrix(fiber: &Fiber, dt: f64, integrator: &Integrator) -> Vec<Vec<f64>> {
     let n = fiber.len();
     let zero = vec![DVec3::ZERO; n];
-    let damping = edge_blocks(fiber, &fiber.x, Tangent::FrozenDirection);
+    let damping = edge_blocks(fiber, &fiber.x, super::Tangent::FrozenDirection);
     let known = [DVec3::ZERO; CLAMPED];
     let asm = assemble(
         fiber, &fiber.x, &zero, &zero, &damping, known, dt, integrator,

@@ -115,6 +115,69 @@ pub fn friction_response(v: DVec3, mu: f64) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fiber::test_support::bristle;
+    use crate::fiber::{Integrator, integrate};
+
+    /// A vertical bristle pressed 3 mm into the canvas, then its ferrule moved 2 mm sideways
+    /// over 20 ms; returns how far the tip slid (m) and the deepest penetration (m).
+    fn press_and_shift(mu: f64) -> (f64, f64) {
+        let spec = crate::fiber::FiberSpec {
+            friction: mu,
+            ..bristle(12)
+        };
+        let dir = glam::DQuat::from_rotation_y(0.05) * DVec3::NEG_Z;
+        let top = spec.length * dir.z.abs();
+        let mut f = Fiber::straight(&spec, DVec3::new(0.0, 0.0, top), dir);
+        let h = 0.5 * f.rest_length() * dir;
+        let g = DVec3::new(0.0, 0.0, -9.81);
+        let (mut tip0, mut deepest) = (DVec3::ZERO, 0.0f64);
+        for k in 1..=60 {
+            let t = k as f64 * 1e-3;
+            let down = (3e-3 * t / 0.03).min(3e-3);
+            let side = (2e-3 * (t - 0.04) / 0.02).clamp(0.0, 2e-3);
+            let p = DVec3::new(side, 0.0, top - down);
+            integrate::step(
+                &mut f,
+                1e-3,
+                g,
+                [p - h, p + h],
+                &Integrator::BACKWARD_EULER,
+                Some(mu),
+            )
+            .expect("step");
+            for i in CLAMPED..f.len() {
+                deepest = deepest.max(f.radius[i] - f.x[i].z);
+            }
+            resolve_canvas(&mut f, mu);
+            if k == 40 {
+                tip0 = f.x[f.len() - 1];
+            }
+        }
+        ((f.x[f.len() - 1] - tip0).length(), deepest)
+    }
+
+    #[test]
+    fn friction_holds_a_pressed_tip_and_frictionless_ones_slide() {
+        let (stuck, depth) = press_and_shift(1.0);
+        let (slid, _) = press_and_shift(0.0);
+        assert!(stuck < 2e-5, "stuck tip moved {stuck} m");
+        assert!(slid > 5e-4, "frictionless tip moved only {slid} m");
+        // The canvas spring keeps the pressed bristle within a micrometre of the surface.
+        assert!(depth < 1e-6, "penetration {depth} m");
+    }
+
+    #[test]
+    fn safety_net_pushes_out_with_friction() {
+        let mut f = Fiber::straight(&bristle(6), DVec3::new(0.0, 0.0, 0.03), DVec3::NEG_Z);
+        let tip = f.len() - 1;
+        f.x[tip].z = -1e-4;
+        f.v[tip] = DVec3::new(1.0, 0.0, -0.5);
+        let stats = resolve_canvas(&mut f, 0.5);
+        assert_eq!(stats.contacts, 1);
+        assert!((stats.max_penetration - (1e-4 + f.radius[tip])).abs() < 1e-15);
+        assert_eq!(f.x[tip].z, f.radius[tip]);
+        assert!((f.v[tip] - DVec3::new(0.75, 0.0, 0.0)).length() < 1e-15);
+    }
 
     #[test]
     fn friction_slows_sliding_and_sticks_when_pressed_hard() {

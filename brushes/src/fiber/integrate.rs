@@ -23,32 +23,38 @@
 //!
 //! with f(x^n, v^n) = f_el(x^n) + f_ext − C v^n the full force at the start of the step. M is
 //! diagonal positive, C and K (frozen direction) positive semi-definite, so the matrix of (3)
-//! is symmetric positive definite for any Δt: no Newton iteration, one banded LDLᵀ solve per
-//! fiber per step ([`super::banded`]).
+//! is symmetric positive definite for any Δt, and one banded LDLᵀ solve per fiber
+//! ([`super::banded`]) gives Selle's linearly implicit step ([`Integrator::SEMI_IMPLICIT`]).
 //!
 //! * θ = 1: backward Euler (BRIEF §10.1's integrator), first order, L-stable: unresolved
 //!   stiff modes are damped rather than amplified. The brush default.
 //! * θ = ½: the implicit midpoint rule (trapezoidal on the linearisation), second order and,
 //!   for a linear undamped system, exactly energy conserving (checked by `fiber-energy`).
 //!
-//! # Newton corrections (an addition to Selle 2008)
+//! # Newton iterations (an addition to Selle 2008)
 //! (3) is one Newton step of the θ-scheme from the linearisation point x^n. Its error is the
 //! O(|Δx|²) remainder of the frozen direction: an edge that turns by φ in a step is
 //! stretched by ≈ φ²/2. A bristle's axial stiffness is ≈ 4 l0²/r² ≈ 10³ times its bending
 //! stiffness, so at brush speeds and Δt = 1 ms (tips moving about one segment per step) that
 //! spurious strain stores far more energy than the bending itself (measured: 10⁴ times the
-//! bent-bristle energy for a preset dragged at 1 m/s). The step therefore *iterates* (3):
-//! iterate k re-linearises at its own intermediate state x_k = x^n + θΔt(v^n + θΔv_k),
+//! bent-bristle energy for a preset dragged at 1 m/s). The default integrators therefore
+//! solve the θ-scheme itself by Newton's method: iterate k linearises at its own intermediate
+//! state x_k = x^n + θΔt(v^n + θΔv_k),
 //!
-//! J_k δ = −R(Δv_k),  R(Δv) = M Δv − Δt f(x_k, v^n + θΔv),  J_k = M + θΔt C_k + θ²Δt² K_k,
+//! J_k δ = −R(Δv_k),  R(Δv) = M Δv − Δt f(x_k, v^n + θΔv),  J_k = M + θΔt C + θ²Δt² K_k,
 //!
-//! starting from Δv₀ = −v^n/θ (i.e. x₀ = x^n), so the first iterate *is* (3) and
-//! [`Integrator::iterations`] = 1 is Selle's linearly implicit step. Later iterates converge to
-//! the fully implicit θ-scheme; they stop when the position correction θ²Δt|δ| of every
-//! particle is below [`Integrator::tolerance`] × l0. K uses the [`Tangent`] chosen (the
-//! consistent tangent converges quadratically); whatever the tangent, J_k is SPD, and a
-//! converged step does not depend on it. An unconverged step is still a valid semi-implicit
-//! step and is reported in [`StepStats`], not hidden.
+//! with the canvas spring and friction of [`super::contact`] in f and J. The damping C keeps
+//! the directions of x^n for the whole step (a model choice: it then has a quadratic
+//! dissipation potential). Newton starts from the inertial predictor Δv₀ = 0 (a dragged or
+//! sliding fiber is close to it); with [`Integrator::iterations`] = 1 the start is
+//! Δv₀ = −v^n/θ (x₀ = x^n) instead, where the single iterate is exactly (3). For θ = 1 the
+//! step is the minimiser of the incremental potential Φ of [`super::potential`] (R = ∇Φ), and
+//! each Newton step is halved until Φ does not increase, so the iteration cannot diverge even
+//! where a pressed bristle snaps through. Iterations stop when every position correction
+//! θΔt|δ| is below [`Integrator::tolerance`] × l0. K uses the [`Tangent`] chosen (the
+//! consistent one converges fastest); J_k is SPD either way, and a converged step does not
+//! depend on it. An unconverged step (the iteration cap reached) is the last descent iterate,
+//! bounded by Φ, and is reported in [`StepStats`], not hidden.
 //!
 //! # Clamped roots (Dirichlet rows)
 //! Particles 0 and 1 follow the ferrule: over the step they move from x^n to their targets
@@ -60,7 +66,7 @@
 use glam::DVec3;
 
 use super::FiberError;
-use super::assembly::assemble;
+use super::assembly::{Assembly, assemble};
 use super::banded::NotPositiveDefinite;
 use super::chain::{CLAMPED, Fiber};
 use super::contact::{canvas_stiffness, depth, friction_coefficient};
@@ -120,8 +126,6 @@ pub struct StepStats {
     pub converged: bool,
     /// The last largest position correction, as a fraction of l0.
     pub correction: f64,
-    /// Particles pressing on the canvas at the end of the step.
-    pub canvas_contacts: usize,
 }
 
 /// Advances `fiber` by `dt` (s) under `gravity` (m/s²), with the two clamped particles
@@ -173,19 +177,7 @@ pub fn step(
         let known = std::array::from_fn(|j| root_dv[j] - dv[j]);
         let mut asm = assemble(fiber, &x, &dv, &force, &damping, known, dt, integrator);
         if canvas.is_some() {
-            // The canvas spring where this iterate penetrates or the last step pressed (its
-            // Hessian then keeps the Newton step from diving through the canvas), and the
-            // friction.
-            for i in CLAMPED..n {
-                let d = depth(fiber, i, x[i].z);
-                if d > 0.0 || fiber.canvas_impulse[i] > 0.0 {
-                    asm.add_canvas(i, canvas_stiffness(fiber, i), d, dt, theta);
-                }
-            }
-            for &(i, mu_lambda) in &friction {
-                let (c, s2) = friction_coefficient(vt[i], mu_lambda, dt);
-                asm.add_friction(i, c, vt[i], s2, dt, theta);
-            }
+            add_canvas_terms(&mut asm, fiber, &x, &vt, &friction, dt, theta);
         }
         let factor = asm
             .matrix
@@ -248,11 +240,34 @@ pub fn step(
             let kappa = canvas_stiffness(fiber, i);
             fiber.canvas_impulse[i] = dt * kappa * depth(fiber, i, fiber.x[i].z);
         }
-        stats.canvas_contacts = fiber.canvas_impulse.iter().filter(|l| **l > 0.0).count();
     }
     fiber.x[..CLAMPED].copy_from_slice(&roots);
     fiber.v[..CLAMPED].copy_from_slice(&v_bar);
     Ok(stats)
+}
+
+/// Adds the canvas spring where iterate `x` penetrates or the last step pressed (its Hessian
+/// then keeps the Newton step from diving through the canvas), and the friction of the
+/// contacts in `friction` (particle, μ λ^n) at the intermediate velocities `vt`.
+fn add_canvas_terms(
+    asm: &mut Assembly,
+    fiber: &Fiber,
+    x: &[DVec3],
+    vt: &[DVec3],
+    friction: &[(usize, f64)],
+    dt: f64,
+    theta: f64,
+) {
+    for i in CLAMPED..fiber.len() {
+        let d = depth(fiber, i, x[i].z);
+        if d > 0.0 || fiber.canvas_impulse[i] > 0.0 {
+            asm.add_canvas(i, canvas_stiffness(fiber, i), d, dt, theta);
+        }
+    }
+    for &(i, mu_lambda) in friction {
+        let (c, s2) = friction_coefficient(vt[i], mu_lambda, dt);
+        asm.add_friction(i, c, vt[i], s2, dt, theta);
+    }
 }
 
 /// The largest α ∈ {1, ½, ¼, …, 2⁻¹²} with Φ(Δv + α δ) ≤ Φ(Δv) (the smallest when none is).

@@ -268,6 +268,55 @@ mod tests {
     }
 
     #[test]
+    fn newton_and_semi_implicit_steps_agree_to_second_order() {
+        // One step of a plucked fiber: the linearly implicit step (3) and the converged
+        // backward Euler step differ by the O(Δx²) linearisation remainder.
+        let spec = bristle(10);
+        let mut base = Fiber::straight(&spec, DVec3::ZERO, DVec3::X);
+        base.x = perturbed(&base.x, 0.02 * base.rest_length(), 7);
+        base.x[0] = Fiber::straight(&spec, DVec3::ZERO, DVec3::X).x[0];
+        base.x[1] = Fiber::straight(&spec, DVec3::ZERO, DVec3::X).x[1];
+        let roots = [base.x[0], base.x[1]];
+        let gap = |dt: f64| {
+            let (mut a, mut b) = (base.clone(), base.clone());
+            integrate::step(
+                &mut a,
+                dt,
+                DVec3::ZERO,
+                roots,
+                &Integrator::SEMI_IMPLICIT,
+                None,
+            )
+            .unwrap();
+            let s = integrate::step(
+                &mut b,
+                dt,
+                DVec3::ZERO,
+                roots,
+                &Integrator::BACKWARD_EULER,
+                None,
+            )
+            .unwrap();
+            assert!(s.converged);
+            let moved =
+                a.x.iter()
+                    .zip(&base.x)
+                    .map(|(p, q)| (*p - *q).length())
+                    .fold(0.0, f64::max);
+            let diff =
+                a.x.iter()
+                    .zip(&b.x)
+                    .map(|(p, q)| (*p - *q).length())
+                    .fold(0.0, f64::max);
+            (diff, moved)
+        };
+        let (d1, m1) = gap(2e-7);
+        let (d2, _) = gap(1e-7);
+        assert!(d1 < 0.1 * m1, "{d1} vs step {m1}");
+        assert!(d1 / d2 > 3.0, "difference ratio {} for Δt halved", d1 / d2);
+    }
+
+    #[test]
     fn check_names_the_particle() {
         let mut f = Fiber::straight(&bristle(5), DVec3::ZERO, DVec3::NEG_Z);
         f.v[3].y = f64::NAN;

@@ -143,27 +143,27 @@ pub fn edge_blocks(f: &Fiber, x: &[DVec3], tangent: Tangent) -> Vec<EdgeBlock> {
         .collect()
 }
 
-/// Adds K u to `out`, K the stiffness matrix of the linearised edges plus the exact bending
-/// Hessian (N for u in m, or N/s for u in m/s).
-pub fn add_stiffness_times(f: &Fiber, edges: &[EdgeBlock], u: &[DVec3], out: &mut [DVec3]) {
-    for (e, b) in edges.iter().enumerate() {
-        let y = b.k * (u[e] - u[e + 1]);
-        out[e] += y;
-        out[e + 1] -= y;
-    }
-    for i in 1..u.len() - 1 {
-        let g = f.bend_k[i] * curvature_vector(u, i);
-        for (a, w) in STENCIL.iter().enumerate() {
-            out[i - 1 + a] += *w * g;
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::fiber::chain::FiberSpec;
     use crate::fiber::test_support::{bristle, perturbed};
+
+    /// Adds K u to `out`, K the stiffness matrix of the linearised edges plus the exact bending
+    /// Hessian (N for u in m, or N/s for u in m/s).
+    fn add_stiffness_times(f: &Fiber, edges: &[EdgeBlock], u: &[DVec3], out: &mut [DVec3]) {
+        for (e, b) in edges.iter().enumerate() {
+            let y = b.k * (u[e] - u[e + 1]);
+            out[e] += y;
+            out[e + 1] -= y;
+        }
+        for i in 1..u.len() - 1 {
+            let g = f.bend_k[i] * curvature_vector(u, i);
+            for (a, w) in STENCIL.iter().enumerate() {
+                out[i - 1 + a] += *w * g;
+            }
+        }
+    }
 
     fn total_energy(f: &Fiber, x: &[DVec3]) -> f64 {
         edge_energy(f, x) + bend_energy(f, x)

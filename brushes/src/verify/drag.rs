@@ -13,9 +13,11 @@
 //!   d = `max_press_depth` against twice its clamped–pinned Euler load P_cr = 20.19 E I / L²
 //!   (a bristle whose tip friction pins is an elastica whose load stays below 2 P_cr up to
 //!   40 % end shortening), plus a quarter-circle bend, plus moving at twice the ferrule's
-//!   top speed (E I at the root radius). The reported error is max E / cap (≤ 1); a blow-up
-//!   exceeds it by orders of magnitude (a frozen-direction edge stretched by 1 % of l0
-//!   alone stores more);
+//!   top speed (E I at the root radius). The reported error is max E / cap (≤ 1). For
+//!   scale: on this path Selle's single linear solve ([`Integrator::SEMI_IMPLICIT`], same
+//!   canvas and friction) runs past 100 m/s within 90 steps for the round, flat and filbert
+//!   presets and reaches 190 × the cap for the fan, while the default Newton step stays
+//!   below 0.07;
 //! * after the brush is lifted and hangs, the mechanical energy is back below 1e-3 of the
 //!   cap (the stroke pumped nothing into the fibers that damping does not remove).
 
@@ -25,6 +27,7 @@ use furrow_core::verify::CaseResult;
 use glam::{DQuat, DVec3};
 
 use crate::brush::{Brush, BrushPreset, FerrulePose};
+use crate::fiber::Integrator;
 
 const DT: f64 = 1e-3;
 const SPEED: f64 = 1.0;
@@ -116,12 +119,18 @@ pub struct DragFigures {
     pub unconverged: usize,
 }
 
-/// Drags the preset along the path; an error names the step.
-pub fn drag(preset: &BrushPreset, quick: bool) -> Result<DragFigures, String> {
+/// Drags the preset along the path with `integrator`; an error names the step.
+pub fn drag(
+    preset: &BrushPreset,
+    quick: bool,
+    integrator: Integrator,
+) -> Result<DragFigures, String> {
     let frames = keyframes(preset, quick);
     let length = preset.fibers.length;
     let gravity = DVec3::new(0.0, 0.0, -9.81);
-    let mut brush = Brush::new(preset, pose_at(&frames, length, 0.0)).map_err(|e| e.to_string())?;
+    let mut brush = Brush::new(preset, pose_at(&frames, length, 0.0))
+        .map_err(|e| e.to_string())?
+        .with_integrator(integrator);
     let cap = energy_cap(&brush);
     let steps = (frames.last().map_or(0.0, |f| f.0) / DT).round() as usize;
     let mut fig = DragFigures {
@@ -167,7 +176,7 @@ pub fn drag_presets(quick: bool) -> Vec<CaseResult> {
                 Ok(p) => p,
                 Err(e) => return CaseResult::failed(&case, 1.0, e.to_string()),
             };
-            match drag(&preset, quick) {
+            match drag(&preset, quick, Integrator::default()) {
                 Ok(f) => {
                     let mut r = CaseResult::new(
                         &case,
