@@ -1,8 +1,8 @@
 //! A brush: a preset, its fibers and the pose of its ferrule (paper §7). The ferrule is
 //! kinematic: each step moves it from the current pose to a target pose, the clamped root
-//! particles of every fiber follow, the fibers are stepped semi-implicitly and pushed out
-//! of the canvas (z = 0) with friction ([`crate::fiber`]), and the brush hands the fluid one
-//! capsule per fiber segment.
+//! particles of every fiber follow, the fibers are stepped implicitly against the canvas
+//! (z = 0) with friction ([`crate::fiber`]), and the brush hands the fluid one capsule per
+//! fiber segment.
 //!
 //! Fibers are independent (no fiber–fiber collisions), so they are stepped in parallel with
 //! rayon; each fiber's arithmetic is sequential and results are gathered in fiber order, so a
@@ -74,6 +74,9 @@ pub enum BrushError {
     /// The time step is not positive and finite.
     #[error("time step {0} s must be positive and finite")]
     BadTimeStep(f64),
+    /// The integrator's θ is outside [½, 1], it allows no solve, or its tolerance is negative.
+    #[error("integrator {0:?}: θ must lie in [0.5, 1], iterations ≥ 1, tolerance ≥ 0")]
+    BadIntegrator(Integrator),
     /// The target pose is not finite or its rotation is zero.
     #[error("ferrule pose is not finite or has a zero rotation: {0:?}")]
     BadPose(FerrulePose),
@@ -143,17 +146,26 @@ impl Brush {
         })
     }
 
-    /// The same brush stepped with another integrator (default: backward Euler).
-    pub fn with_integrator(mut self, integrator: Integrator) -> Brush {
+    /// The same brush stepped with another integrator (default: backward Euler); θ must lie
+    /// in [½, 1] and at least one solve be allowed.
+    pub fn with_integrator(mut self, integrator: Integrator) -> Result<Brush, BrushError> {
+        let Integrator {
+            theta, iterations, ..
+        } = integrator;
+        let tolerance_ok = integrator.tolerance.is_finite() && integrator.tolerance >= 0.0;
+        if !(0.5..=1.0).contains(&theta) || iterations == 0 || !tolerance_ok {
+            return Err(BrushError::BadIntegrator(integrator));
+        }
         self.integrator = integrator;
-        self
+        Ok(self)
     }
 
     /// Advances by `dt` (s) while the ferrule moves kinematically from the current pose to
     /// `target`, under `gravity` (m/s²). Root particles get the target positions and the
-    /// mean velocities of their move; the free particles are stepped and pushed out of the
-    /// canvas. A non-finite or runaway particle stops the step with an error naming the fiber
-    /// and particle (the brush state is then not meaningful).
+    /// mean velocities of their move; the free particles are stepped with the canvas in the
+    /// solve, then any left below it are pushed out. A non-finite or runaway particle stops
+    /// the step with an error naming the fiber and particle (the brush state is then not
+    /// meaningful).
     pub fn step(
         &mut self,
         dt: f64,
@@ -296,6 +308,14 @@ mod tests {
             brush.step(0.0, brush.pose(), g),
             Err(BrushError::BadTimeStep(0.0))
         );
+        let lax = Integrator {
+            theta: 0.3,
+            ..Integrator::default()
+        };
+        assert!(matches!(
+            brush.clone().with_integrator(lax),
+            Err(BrushError::BadIntegrator(_))
+        ));
         let target = FerrulePose::vertical(DVec3::new(0.001, 0.0, 0.05));
         let r = brush.step(1e-3, target, g).unwrap();
         assert_eq!(r.contacts, 0);

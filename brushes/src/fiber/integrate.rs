@@ -87,7 +87,7 @@ pub struct Integrator {
 }
 
 impl Integrator {
-    /// Backward Euler (θ = 1), iterated to 1e-7 l0 (at most 20 solves): robust, the brush
+    /// Backward Euler (θ = 1), Newton to 1e-6 l0 (at most 20 solves): robust, the brush
     /// default.
     pub const BACKWARD_EULER: Integrator = Integrator {
         theta: 1.0,
@@ -95,7 +95,7 @@ impl Integrator {
         iterations: 20,
         tolerance: 1e-6,
     };
-    /// Implicit midpoint (θ = ½), iterated to 1e-11 l0: second order, for the energy check.
+    /// Implicit midpoint (θ = ½), Newton to 1e-11 l0: second order, for the energy check.
     pub const MIDPOINT: Integrator = Integrator {
         theta: 0.5,
         tangent: Tangent::Consistent,
@@ -124,7 +124,7 @@ pub struct StepStats {
     pub iterations: usize,
     /// Whether the last position correction met the tolerance.
     pub converged: bool,
-    /// The last largest position correction, as a fraction of l0.
+    /// The last full Newton step's largest position correction, as a fraction of l0.
     pub correction: f64,
 }
 
@@ -222,9 +222,10 @@ pub fn step(
         let mut largest = 0.0f64;
         for i in CLAMPED..n {
             dv[i] += alpha * step[i];
-            largest = largest.max(alpha * step[i].length());
+            largest = largest.max(step[i].length());
         }
-        // A correction δ of Δv moves x^{n+1} by θΔt δ.
+        // A Newton correction δ of Δv would move x^{n+1} by θΔt δ (the full step, not the
+        // damped one: a short line-search step is no sign of convergence).
         stats.correction = theta * dt * largest / fiber.rest_length;
         stats.converged = stats.correction <= integrator.tolerance;
         if stats.converged {

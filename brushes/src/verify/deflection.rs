@@ -3,9 +3,9 @@
 //!
 //! The fiber is a fine nylon filament (r = 40 µm, L = 20 mm, E = 3 GPa, ρ = 1140 kg/m³), for
 //! which δ/L = ρ g L³ / (2 E r²) ≈ 0.9 %: small deflection, so the linear beam value is the
-//! reference to O((δ/L)²). It is run to rest by stepping the brush integrator (frozen-direction
-//! backward Euler, Δt = 1 ms, critical damping of the fundamental mode): at a fixed point of
-//! the step f(x) = 0, so the rest state is the exact static equilibrium of the discrete model,
+//! reference to O((δ/L)²). It is run to rest by stepping the brush integrator (backward Euler,
+//! Δt = 1 ms, critical damping of the fundamental mode): at a fixed point of the step
+//! f(x) = 0, so the rest state is the exact static equilibrium of the discrete model,
 //! independent of Δt and damping. Reported: the relative tip error at N = 10, 20, 40 segments
 //! (and 80 in the full variant) and the observed order of the discretisation error (the clamp
 //! centred on the ferrule face makes it second order, see [`crate::fiber::chain`]).

@@ -107,7 +107,7 @@ pub struct DragFigures {
     pub final_energy_ratio: f64,
     /// Lowest particle clearance z − r over all steps (m).
     pub min_clearance: f64,
-    /// Deepest penetration the dynamics produced before the push-out (m).
+    /// Deepest penetration the solve left for the post-step push-out (m).
     pub max_penetration: f64,
     /// Most particles on the canvas at once.
     pub max_contacts: usize,
@@ -129,8 +129,8 @@ pub fn drag(
     let length = preset.fibers.length;
     let gravity = DVec3::new(0.0, 0.0, -9.81);
     let mut brush = Brush::new(preset, pose_at(&frames, length, 0.0))
-        .map_err(|e| e.to_string())?
-        .with_integrator(integrator);
+        .and_then(|b| b.with_integrator(integrator))
+        .map_err(|e| e.to_string())?;
     let cap = energy_cap(&brush);
     let steps = (frames.last().map_or(0.0, |f| f.0) / DT).round() as usize;
     let mut fig = DragFigures {
@@ -185,7 +185,7 @@ pub fn drag_presets(quick: bool) -> Vec<CaseResult> {
                         format!(
                             "{} fibers × {} segments, Δt = {DT} s, {} steps at up to {SPEED} m/s: \
                              max E_mech/cap {:.3e}, final {:.3e} (≤ {SETTLED}), min clearance \
-                             {:.2e} m, deepest pre-contact penetration {:.2e} m, up to {} \
+                             {:.2e} m, penetration left for the push-out {:.2e} m, up to {} \
                              particles on the canvas, max speed {:.3} m/s, up to {} solves per \
                              fiber step, {} unconverged fiber steps",
                             preset.fibers.count,

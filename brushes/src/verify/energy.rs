@@ -191,7 +191,7 @@ fn damped_result(quick: bool) -> CaseResult {
     )
 }
 
-/// The `fiber-energy` case: trapezoidal and backward-Euler orders, damped monotone loss,
+/// The `fiber-energy` case: implicit-midpoint and backward-Euler orders, damped monotone loss,
 /// and the four presets dragged over the canvas.
 pub fn fiber_energy(quick: bool) -> Vec<CaseResult> {
     let fine: &[f64] = if quick {
@@ -201,7 +201,7 @@ pub fn fiber_energy(quick: bool) -> Vec<CaseResult> {
     };
     let mut out = vec![
         order_result(
-            "fiber-energy/trapezoidal-order",
+            "fiber-energy/midpoint-order",
             &Integrator::MIDPOINT,
             fine,
             (ORDER_FLOOR, f64::INFINITY),
