@@ -145,11 +145,6 @@ impl LdlFactor {
             b[i] = s;
         }
     }
-
-    /// The pivots D (all positive).
-    pub fn pivots(&self) -> impl Iterator<Item = f64> + '_ {
-        (0..self.m.n).map(|i| self.m.data[i * W])
-    }
 }
 
 #[cfg(test)]

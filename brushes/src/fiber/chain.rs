@@ -223,11 +223,6 @@ impl Fiber {
         self.bend_tau
     }
 
-    /// Mass of the free (non-clamped) part (kg).
-    pub fn free_mass(&self) -> f64 {
-        self.mass[CLAMPED..].iter().sum()
-    }
-
     /// The point on the ferrule face where the fiber is clamped (midway between the two
     /// kinematic particles), m.
     pub fn clamp_point(&self) -> DVec3 {

@@ -30,9 +30,10 @@
 //! al. 2020): taking it from the current Newton iterate couples the transient penetrations
 //! of unconverged iterates into huge friction forces and stalls the iteration, while with λ
 //! fixed the step minimises one fixed potential ([`super::potential`]). A bristle that
-//! lands therefore slides for its first contact step. In the matrix it adds its exact Jacobian c (I − v_t v_tᵀ/s²) on the particle's
-//! x and y unknowns, c = μ λ / (Δt s), s = √(|v_t|² + ε²) (N·s/m): positive definite, so J
-//! stays SPD. Over a step its impulse is at most μ λ, the bound of Bridson's
+//! lands therefore slides for its first contact step. In the matrix it adds its exact
+//! Jacobian c (I − v_t v_tᵀ/s²) on the particle's x and y unknowns, c = μ λ / (Δt s),
+//! s = √(|v_t|² + ε²) (N·s/m): positive definite, so J stays SPD. Over a step its impulse
+//! is at most μ λ, the bound of Bridson's
 //! v_t ← max(0, 1 − μ Δv_n/|v_t|) v_t with Δv_n = λ/m, which the safety net below uses.
 //!
 //! # Safety net
