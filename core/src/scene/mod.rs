@@ -30,6 +30,8 @@
 
 pub mod build;
 pub mod canvas_paint;
+pub mod mask;
+pub mod polygon_fill;
 pub mod remesh_spec;
 pub mod spec;
 

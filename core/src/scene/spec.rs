@@ -6,6 +6,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::build::{self, ShapeAttributes};
+use super::canvas_paint::{self, CanvasPaint};
 use crate::complex::{Complex, Domain};
 use crate::contact::{AxisAngle, BasePose, ContactSettings, Path as SolidPath, Solid, SolidShape};
 use crate::rheology::{self, Material, ViscosityLaw};
@@ -190,7 +191,7 @@ pub struct MaterialSpec {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShapeSpec {
-    /// "block", "ball", "dome", "sheet" or "filament".
+    /// "block", "ball", "dome", "sheet", "filament" or "canvas_paint".
     pub kind: String,
     /// Material name.
     pub material: String,
@@ -224,8 +225,14 @@ pub struct ShapeSpec {
     /// Initial temperature.
     #[serde(default)]
     pub temperature: f64,
-    /// Meshing length scale (m); defaults to the lattice spacing.
+    /// Meshing length scale (m); defaults to the lattice spacing. canvas_paint: also the
+    /// default mesh spacing (else `CanvasPaint::natural_spacing`).
     pub length_scale: Option<f64>,
+    /// canvas_paint: the paint, an inline table `{ kind = "glob" | "layer" | "polygons" |
+    /// "mask", ... }` (see `super::canvas_paint::CanvasPaint`).
+    pub paint: Option<CanvasPaint>,
+    /// canvas_paint: height of the canvas plane z (m); default 0.
+    pub canvas_z: Option<f64>,
 }
 
 /// `[[solids]]`.
@@ -768,10 +775,37 @@ impl Scene {
                 attr.length_scale = sh.length_scale.unwrap_or(len / n as f64);
                 build::add_filament(c, &pts, n, t, sh.closed, attr);
             }
+            "canvas_paint" => {
+                let paint = sh.paint.as_ref().ok_or_else(|| {
+                    self.invalid(
+                        format!("{key}.paint"),
+                        "a 'canvas_paint' shape needs `paint = { kind = \"glob\" | \"layer\" | \
+                         \"polygons\" | \"mask\", ... }`",
+                    )
+                })?;
+                let spacing = match sh.length_scale {
+                    Some(h) => self.positive(&format!("{key}.length_scale"), h)?,
+                    None => paint.natural_spacing().unwrap_or(f64::NAN),
+                };
+                attr.length_scale = sh.length_scale.unwrap_or(0.0);
+                let base = Path::new(&self.file).parent().unwrap_or(Path::new(""));
+                let z = sh.canvas_z.unwrap_or(0.0);
+                canvas_paint::add_canvas_paint(c, paint, z, attr, spacing, base).map_err(|e| {
+                    let sub = if e.key == "canvas_z" {
+                        "canvas_z".to_string()
+                    } else {
+                        format!("paint.{}", e.key)
+                    };
+                    self.invalid(format!("{key}.{sub}"), e.message)
+                })?;
+            }
             other => {
                 return Err(self.invalid(
                     format!("{key}.kind"),
-                    format!("unknown shape kind '{other}' (block, ball, dome, sheet, filament)"),
+                    format!(
+                        "unknown shape kind '{other}' (block, ball, dome, sheet, filament, \
+                         canvas_paint)"
+                    ),
                 ));
             }
         }
