@@ -96,6 +96,11 @@ fn pour_codims() {
     check("pour-codims");
 }
 
+#[test]
+fn friction_slide_stick() {
+    check("friction-slide-stick");
+}
+
 /// Cases that do not yet meet their tolerance, so are not enforced here; `furrow verify`
 /// still runs and reports them. huppert: on a fixed topology the no-slip contact line turns
 /// rim tets into slivers within ~2–3 t0, too short a window for the 1/8 ± 0.01 exponent (it
@@ -119,6 +124,7 @@ fn every_case_has_a_test() {
         "remesh-invariants",
         "remesh-soak",
         "pour-codims",
+        "friction-slide-stick",
     ];
     for c in verify::CASES {
         assert!(

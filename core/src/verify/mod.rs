@@ -4,6 +4,7 @@
 
 pub mod common;
 pub mod film;
+pub mod friction;
 pub mod heat;
 pub mod huppert;
 pub mod pour_codims;
@@ -120,6 +121,10 @@ pub const CASES: &[Case] = &[
     Case {
         name: "pour-codims",
         run: pour_codims::case,
+    },
+    Case {
+        name: "friction-slide-stick",
+        run: friction::case,
     },
 ];
 
