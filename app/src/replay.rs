@@ -76,7 +76,8 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
                 .with_context(|| format!("cannot write {}", sp.display()))?;
             if args.frames {
                 let p = out.join(format!("frame_{frame:05}.vtk"));
-                write_vtk(&replay.sim, &p).with_context(|| format!("cannot write {}", p.display()))?;
+                write_vtk(&replay.sim, &p)
+                    .with_context(|| format!("cannot write {}", p.display()))?;
                 let p = out.join(format!("fibers_{frame:05}.vtk"));
                 output::write_fibers(replay, &p)
                     .with_context(|| format!("cannot write {}", p.display()))?;
@@ -123,10 +124,10 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
         write_atomic(path, text.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
-    if !args.quiet {
-        if let Some(out) = out {
-            eprintln!("furrow: wrote {} frames to {}", n_frames + 1, out.display());
-        }
+    if !args.quiet
+        && let Some(out) = out
+    {
+        eprintln!("furrow: wrote {} frames to {}", n_frames + 1, out.display());
     }
     Ok(ExitCode::SUCCESS)
 }

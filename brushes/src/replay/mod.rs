@@ -40,8 +40,12 @@ pub struct ReplayOptions {
     pub spacing: f64,
     /// Sheet rupture thickness of the remesher (m). Default 2 µm.
     pub rupture_thickness: f64,
-    /// Band width of the immersed-boundary delta outside a fiber (m). Default 50 µm.
-    pub ib_band: f64,
+    /// Band width of the immersed-boundary delta outside a fiber (m); `None` = the paint
+    /// spacing. Peskin's delta spans the fluid's own resolution: a band much narrower than
+    /// the particle spacing lets a fiber (radius ~75 µm) slip between paint particles
+    /// 0.5 mm apart untouched (measured: at most 142 of 2,000 glob particles touched while a
+    /// flat brush crossed the globs with a 50 µm band).
+    pub ib_band: Option<f64>,
     /// Directory relative paths in the file (mask images) are resolved against.
     pub base_dir: PathBuf,
 }
@@ -51,7 +55,7 @@ impl Default for ReplayOptions {
         ReplayOptions {
             spacing: 5e-4,
             rupture_thickness: 2e-6,
-            ib_band: 5e-5,
+            ib_band: None,
             base_dir: PathBuf::from("."),
         }
     }
@@ -64,9 +68,10 @@ pub enum ReplayError {
     #[error("{0}")]
     File(#[from] StrokeError),
     /// A brush preset or override is invalid (the message names `brushes[k]...`).
-    #[error("{file}: {path}: {source}")]
+    #[error("{file}: {path}{source}")]
     Preset {
         file: String,
+        /// `brushes[k].preset: ` for an unknown preset; empty when the error names its key.
         path: String,
         source: PresetError,
     },
@@ -106,6 +111,8 @@ pub struct Replay {
     pub driver: BrushDriver,
     /// Pending loads per brush (deposited at that brush's next stroke start).
     pending_load: Vec<Option<LoadBrush>>,
+    /// Timeline entries applied so far.
+    applied: usize,
     /// Brush steps taken and the sum of their report figures.
     pub brush_stats: BrushStats,
 }
@@ -150,12 +157,16 @@ impl Replay {
         }
         let mut presets = Vec::new();
         for (k, b) in file.brushes.iter().enumerate() {
-            let path = format!("brushes[{k}]");
             let preset = BrushPreset::named(&b.preset)
-                .and_then(|p| p.with_overrides(&b.overrides, &StrokeFile::overrides_path(k)))
                 .map_err(|source| ReplayError::Preset {
                     file: file_name.to_string(),
-                    path: path.clone(),
+                    path: format!("brushes[{k}].preset: "),
+                    source,
+                })?
+                .with_overrides(&b.overrides, &StrokeFile::overrides_path(k))
+                .map_err(|source| ReplayError::Preset {
+                    file: file_name.to_string(),
+                    path: String::new(),
                     source,
                 })?;
             presets.push(preset);
@@ -168,13 +179,12 @@ impl Replay {
         let sim = setup::build_simulation(&file, file_name, &options)?;
         let pose = driver.pose(0.0);
         let first = pose.active_brush;
-        let brush = Brush::new(&presets[first], ferrule(&pose)).map_err(|source| {
-            ReplayError::Brush {
+        let brush =
+            Brush::new(&presets[first], ferrule(&pose)).map_err(|source| ReplayError::Brush {
                 brush: file.brushes[first].id.clone(),
                 time: 0.0,
                 source,
-            }
-        })?;
+            })?;
         let n = file.brushes.len();
         let mut replay = Replay {
             file,
@@ -185,12 +195,53 @@ impl Replay {
             brush: (first, brush),
             driver,
             pending_load: vec![None; n],
+            applied: 0,
             brush_stats: BrushStats::default(),
         };
         replay.sim.track_lineage = true;
+        replay.preflight_paint()?;
         // Events at t = 0 (paint placed before anything moves).
-        replay.apply_events(0.0, f64::MIN_POSITIVE)?;
+        replay.apply_events(0.0)?;
         Ok(replay)
+    }
+
+    /// Builds every later `place_paint` shape once on a scratch complex, so a bad shape (a
+    /// mask that cannot be read, a degenerate polygon) stops the replay before anything is
+    /// written rather than when its time comes.
+    fn preflight_paint(&self) -> Result<(), ReplayError> {
+        let entries = self.driver.timeline().entries();
+        for ev in &entries[self.applied..] {
+            let (Action::PlacePaint, Event::PlacePaint(pp)) =
+                (ev.action, &self.file.events[ev.event])
+            else {
+                continue;
+            };
+            let attr = furrow_core::scene::build::ShapeAttributes {
+                material: 0,
+                density: 1000.0,
+                length_scale: self.options.spacing,
+                ..Default::default()
+            };
+            let mut scratch = furrow_core::complex::Complex::default();
+            furrow_core::scene::canvas_paint::add_canvas_paint(
+                &mut scratch,
+                &pp.shape,
+                0.0,
+                attr,
+                self.options.spacing,
+                &self.options.base_dir,
+            )
+            .map_err(|e| {
+                ReplayError::Setup(format!(
+                    "{}: {}.shape.{}: {}",
+                    self.file_name,
+                    StrokeFile::event_path(ev.event),
+                    e.key,
+                    e.message
+                ))
+            })?;
+        }
+        Ok(())
     }
 
     /// Simulated time (s).
@@ -206,6 +257,18 @@ impl Replay {
     /// One step of at most `dt_limit` (s); returns the Δt taken.
     pub fn step(&mut self, dt_limit: f64) -> Result<f64, ReplayError> {
         let t0 = self.sim.time;
+        self.apply_events(t0)?;
+        let next_event = self
+            .driver
+            .timeline()
+            .entries()
+            .get(self.applied)
+            .map_or(f64::INFINITY, |e| e.time - t0);
+        let dt_limit = if next_event > 0.0 {
+            dt_limit.min(next_event)
+        } else {
+            dt_limit
+        };
         let s = &self.file.simulation;
         let dt = match s.dt {
             Some(fixed) => fixed,
@@ -243,7 +306,6 @@ impl Replay {
         if let Some(im) = &self.sim.immersed {
             self.brush_stats.paint_touched = im.last.forces.touched;
         }
-        self.apply_events(t0, t1)?;
         Ok(dt)
     }
 
@@ -267,9 +329,16 @@ impl Replay {
         Ok(())
     }
 
-    /// The timeline's actions in [t0, t1).
-    fn apply_events(&mut self, t0: f64, t1: f64) -> Result<(), ReplayError> {
-        let events: Vec<_> = self.driver.events_between(t0, t1).to_vec();
+    /// The timeline's actions at times ≤ `t` not applied yet, in order.
+    fn apply_events(&mut self, t: f64) -> Result<(), ReplayError> {
+        let entries = self.driver.timeline().entries();
+        let end = self.applied
+            + entries[self.applied..]
+                .iter()
+                .take_while(|e| e.time <= t)
+                .count();
+        let events: Vec<_> = entries[self.applied..end].to_vec();
+        self.applied = end;
         for ev in events {
             match ev.action {
                 Action::PlacePaint => {
@@ -278,7 +347,8 @@ impl Replay {
                     };
                     let pp = pp.clone();
                     let path = StrokeFile::event_path(ev.event);
-                    let v = paint::place(self, &pp.shape, pp.material.as_deref(), &pp.pigments, &path)?;
+                    let v =
+                        paint::place(self, &pp.shape, pp.material.as_deref(), &pp.pigments, &path)?;
                     self.brush_stats.placed_volume += v;
                 }
                 Action::LoadBrush { brush } => {

@@ -96,7 +96,10 @@ pub fn fibers_vtk(replay: &Replay) -> String {
         let _ = writeln!(s);
         base += f.x.len();
     }
-    let _ = writeln!(s, "POINT_DATA {n}\nSCALARS radius double 1\nLOOKUP_TABLE default");
+    let _ = writeln!(
+        s,
+        "POINT_DATA {n}\nSCALARS radius double 1\nLOOKUP_TABLE default"
+    );
     for f in fibers {
         for r in f.radii() {
             let _ = writeln!(s, "{r:e}");

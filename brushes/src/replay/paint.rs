@@ -26,7 +26,9 @@ pub fn place(
         .iter()
         .position(|m| m.name == name)
         .ok_or_else(|| {
-            ReplayError::Setup(format!("{file}: {path}.material: no material named '{name}'"))
+            ReplayError::Setup(format!(
+                "{file}: {path}.material: no material named '{name}'"
+            ))
         })?;
     let attr = ShapeAttributes {
         material: mat as u16,
@@ -40,7 +42,9 @@ pub fn place(
     let range = replay
         .sim
         .add_material(|c| add_canvas_paint(c, shape, 0.0, attr, spacing, &base))?
-        .map_err(|e| ReplayError::Setup(format!("{file}: {path}.shape.{}: {}", e.key, e.message)))?;
+        .map_err(|e| {
+            ReplayError::Setup(format!("{file}: {path}.shape.{}: {}", e.key, e.message))
+        })?;
     // Pigment concentrations of the new particles, in the file's pigment order.
     let conc: Vec<f64> = replay
         .file
@@ -76,5 +80,11 @@ pub fn deposit_load(
         height: None,
         cells: None,
     };
-    place(replay, &shape, load.material.as_deref(), &load.pigments, path)
+    place(
+        replay,
+        &shape,
+        load.material.as_deref(),
+        &load.pigments,
+        path,
+    )
 }

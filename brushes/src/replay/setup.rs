@@ -96,7 +96,7 @@ pub fn build_simulation(
     });
     let sim = Simulation::new(complex, materials, vec![canvas], settings).with_immersed(
         ImmersedSettings {
-            band: options.ib_band,
+            band: options.ib_band.unwrap_or(h),
             ..ImmersedSettings::default()
         },
     );

@@ -7,10 +7,13 @@
 //! * `fiber-energy` ([`energy`], [`drag`]): energy conservation to the integrator's order
 //!   (θ = ½ and θ = 1), monotone loss with damping, and every brush preset dragged over the
 //!   canvas at up to 1 m/s with Δt = 1 ms without blowing up.
+//! * `furrow-profile` ([`furrow`]): a flat brush dragged through a uniform layer leaves
+//!   troughs under its fibers and ridges beside them; mass exact, volume drift ≤ 0.5 %.
 
 pub mod deflection;
 pub mod drag;
 pub mod energy;
+pub mod furrow;
 
 use furrow_core::verify::{Case, CaseResult};
 
@@ -23,6 +26,10 @@ pub const CASES: &[Case] = &[
     Case {
         name: "fiber-energy",
         run: energy::fiber_energy,
+    },
+    Case {
+        name: "furrow-profile",
+        run: furrow::furrow_profile,
     },
 ];
 
