@@ -13,7 +13,15 @@
 //!
 //! A particle resting on a solid keeps that contact: the correction may not push it into the
 //! solid (`(v − v_s)·n_s ≥ 0`), and a stuck particle the fiber touches is released to sliding
-//! (the fiber shears the paint under it; its friction is still applied next step). As a force
+//! (the fiber shears the paint under it; its friction is still applied next step).
+//!
+//! **Held particles** (experimental, off by default). Where δ ≥ [`ImmersedSettings::hold`]
+//! the corrected velocity is held
+//! through the step's implicit solves (the particle becomes a Dirichlet value of the
+//! viscosity solve and is not moved by the projection, like paint stuck to a moving solid):
+//! an explicit velocity change alone is smoothed away by the implicit viscosity of thick
+//! paint (μΔt/(ρh²) ≈ 160 for brush paint at h = 0.5 mm, Δt = 1 ms), and a brush crossing
+//! two globs moved their pigment centroids by 0.07 mm in 28 mm of stroke. As a force
 //! this is `f_i = ρ W_i Δv_i/Δt`, immersed-boundary spreading with a cosine delta.
 
 use glam::DVec3;
@@ -32,6 +40,8 @@ pub struct IbReport {
     pub inside: usize,
     /// Σ m |Δv| (kg m/s): the impulse magnitude the fibers gave.
     pub impulse: f64,
+    /// Particles whose corrected velocity is held through the implicit solves.
+    pub held: usize,
 }
 
 /// The smoothed delta of the band: 1 inside the capsule, a cosine to 0 over `band`.
@@ -103,7 +113,7 @@ pub fn apply_ib_forces(
     settings: &ImmersedSettings,
     dt: f64,
 ) -> IbReport {
-    let out: Vec<Option<(DVec3, bool)>> = (0..x.len())
+    let out: Vec<Option<(DVec3, bool, bool, DVec3)>> = (0..x.len())
         .into_par_iter()
         .map(|i| {
             let hit = grid.nearest(capsules, x[i], settings.band)?;
@@ -120,18 +130,29 @@ pub fn apply_ib_forces(
                     nv -= into * ns;
                 }
             }
-            Some((nv, hit.distance < c.radius))
+            let delta = smoothed_delta(hit.distance, c.radius, settings.band);
+            let held = delta >= settings.hold;
+            let axis_n = (x[i] - hit.point).normalize_or_zero();
+            Some((nv, hit.distance < c.radius, held, normal.unwrap_or(axis_n)))
         })
         .collect();
     // Fold in index order (deterministic impulse sum).
     let mut rep = IbReport::default();
     for (i, o) in out.into_iter().enumerate() {
-        let Some((nv, inside)) = o else { continue };
+        let Some((nv, inside, held, hold_normal)) = o else {
+            continue;
+        };
         rep.touched += 1;
         rep.inside += inside as usize;
         rep.impulse += mass[i] * (nv - v[i]).length();
         v[i] = nv;
-        if let ContactState::Stuck { normal, velocity } = contact[i] {
+        if held {
+            contact[i] = ContactState::Stuck {
+                normal: hold_normal,
+                velocity: nv,
+            };
+            rep.held += 1;
+        } else if let ContactState::Stuck { normal, velocity } = contact[i] {
             contact[i] = ContactState::Sliding { normal, velocity };
         }
     }
@@ -147,6 +168,7 @@ mod tests {
         ImmersedSettings {
             band: 1e-4,
             tangential_drag: 0.5,
+            hold: 2.0,
             ..ImmersedSettings::default()
         }
     }

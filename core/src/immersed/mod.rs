@@ -41,10 +41,16 @@ pub struct ImmersedSettings {
     pub diffusion_sweeps: usize,
     /// Thinnest film (m) the diffusion leaves under a fiber pressed onto the solid.
     pub min_film: f64,
+    /// Smallest δ at which a particle's corrected velocity is held through the implicit
+    /// solves (> 1 = never, the default; see [`ib_forces`]). Experimental: holding from
+    /// δ = ½ made a flat brush drag two globs into 154 triangles and 2 segments by
+    /// t = 0.3 s of `assets/strokes/glob-drag.json`, but then Δt collapsed and the pressure
+    /// CG diverged at t = 0.309 s.
+    pub hold: f64,
 }
 
 impl Default for ImmersedSettings {
-    /// h_IB = 50 µm, β_t = 0.5, γ_div = 1, 8 sweeps, 1 µm floor film.
+    /// h_IB = 50 µm, β_t = 0.5, γ_div = 1, 8 sweeps, 1 µm floor film, nothing held.
     fn default() -> Self {
         ImmersedSettings {
             band: 5e-5,
@@ -52,6 +58,7 @@ impl Default for ImmersedSettings {
             target_divergence: 1.0,
             diffusion_sweeps: 8,
             min_film: 1e-6,
+            hold: f64::INFINITY,
         }
     }
 }

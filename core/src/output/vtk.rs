@@ -93,6 +93,14 @@ pub fn vtk_string(sim: &Simulation) -> String {
     scalar(&mut s, "shear_rate", &sim.shear_rate);
     scalar(&mut s, "temperature", &p.temperature);
     scalar(&mut s, "mass", &p.mass);
+    // Per-particle channels (pigment concentrations...), one scalar array per component:
+    // `<channel>_<k>`.
+    for ch in &p.channels {
+        for k in 0..ch.width {
+            let col: Vec<f64> = (0..p.len()).map(|i| ch.data[i * ch.width + k]).collect();
+            scalar(&mut s, &format!("{}_{k}", ch.name), &col);
+        }
+    }
     let _ = writeln!(s, "SCALARS material int 1\nLOOKUP_TABLE default");
     for m in &p.material {
         let _ = writeln!(s, "{m}");
