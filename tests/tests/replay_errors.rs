@@ -4,7 +4,23 @@
 //! going backwards, an unknown preset) exits non-zero with the path of the fault and writes
 //! nothing".
 
-use furrow_tests::{TempDir, dir_entries, furrow_in};
+use std::path::Path;
+
+use furrow_tests::{Run, TempDir, dir_entries, furrow_in};
+
+/// `furrow replay FILE --out OUT --stats STATS [extra...]` in the test's directory.
+fn replay(tmp: &TempDir, file: &Path, out: &Path, stats: &Path, extra: &[&str]) -> Run {
+    let mut args = vec![
+        "replay",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--stats",
+        stats.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    furrow_in(tmp.path(), &args, &[])
+}
 
 /// A valid file, the base each case breaks in one place.
 const GOOD: &str = r#"{
@@ -33,18 +49,7 @@ fn rejects(test: &str, text: &str, needles: &[&str]) {
     let file = tmp.write("strokes.json", text);
     let out = tmp.join("out");
     let stats = tmp.join("final.json");
-    let run = furrow_in(
-        tmp.path(),
-        &[
-            "replay",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--stats",
-            stats.to_str().unwrap(),
-        ],
-        &[],
-    );
+    let run = replay(&tmp, &file, &out, &stats, &[]);
     run.assert_failure();
     run.assert_stderr_contains(&["strokes.json"]);
     run.assert_stderr_contains(needles);
@@ -63,19 +68,7 @@ fn the_base_file_replays_and_writes_frames_fibers_and_stats() {
     let file = tmp.write("strokes.json", GOOD);
     let out = tmp.join("out");
     let stats = tmp.join("final.json");
-    let run = furrow_in(
-        tmp.path(),
-        &[
-            "replay",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--stats",
-            stats.to_str().unwrap(),
-            "--quiet",
-        ],
-        &[],
-    );
+    let run = replay(&tmp, &file, &out, &stats, &["--quiet"]);
     run.assert_success();
     let entries = dir_entries(&out);
     for name in [

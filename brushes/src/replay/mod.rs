@@ -199,49 +199,10 @@ impl Replay {
             brush_stats: BrushStats::default(),
         };
         replay.sim.track_lineage = true;
-        replay.preflight_paint()?;
+        paint::preflight(&replay)?;
         // Events at t = 0 (paint placed before anything moves).
         replay.apply_events(0.0)?;
         Ok(replay)
-    }
-
-    /// Builds every later `place_paint` shape once on a scratch complex, so a bad shape (a
-    /// mask that cannot be read, a degenerate polygon) stops the replay before anything is
-    /// written rather than when its time comes.
-    fn preflight_paint(&self) -> Result<(), ReplayError> {
-        let entries = self.driver.timeline().entries();
-        for ev in &entries[self.applied..] {
-            let (Action::PlacePaint, Event::PlacePaint(pp)) =
-                (ev.action, &self.file.events[ev.event])
-            else {
-                continue;
-            };
-            let attr = furrow_core::scene::build::ShapeAttributes {
-                material: 0,
-                density: 1000.0,
-                length_scale: self.options.spacing,
-                ..Default::default()
-            };
-            let mut scratch = furrow_core::complex::Complex::default();
-            furrow_core::scene::canvas_paint::add_canvas_paint(
-                &mut scratch,
-                &pp.shape,
-                0.0,
-                attr,
-                self.options.spacing,
-                &self.options.base_dir,
-            )
-            .map_err(|e| {
-                ReplayError::Setup(format!(
-                    "{}: {}.shape.{}: {}",
-                    self.file_name,
-                    StrokeFile::event_path(ev.event),
-                    e.key,
-                    e.message
-                ))
-            })?;
-        }
-        Ok(())
     }
 
     /// Simulated time (s).

@@ -1,13 +1,51 @@
 //! Paint events of a replay: paint placed on the canvas (with its pigments), and a brush
 //! load deposited where the brush touches down.
 
+use furrow_core::complex::Complex;
 use furrow_core::scene::build::ShapeAttributes;
-use furrow_core::scene::canvas_paint::{CanvasPaint, add_canvas_paint};
+use furrow_core::scene::canvas_paint::{CanvasPaint, CanvasPaintError, add_canvas_paint};
 use glam::DVec3;
 
 use super::setup::PIGMENT_CHANNEL;
-use super::{Replay, ReplayError};
-use crate::stroke::{LoadBrush, Pigments};
+use super::{Replay, ReplayError, ReplayOptions};
+use crate::stroke::{Action, Event, LoadBrush, Pigments, StrokeFile};
+
+/// A paint shape's fault, located in the file: `file: events[k].shape.<key>: message`.
+fn shape_error(file: &str, path: &str, e: CanvasPaintError) -> ReplayError {
+    ReplayError::Setup(format!("{file}: {path}.shape.{}: {}", e.key, e.message))
+}
+
+/// Adds `shape` to `c` at the replay's spacing (the canvas is z = 0).
+fn build(
+    options: &ReplayOptions,
+    c: &mut Complex,
+    shape: &CanvasPaint,
+    attr: ShapeAttributes,
+) -> Result<std::ops::Range<usize>, CanvasPaintError> {
+    add_canvas_paint(c, shape, 0.0, attr, options.spacing, &options.base_dir)
+}
+
+/// Builds every `place_paint` shape still to come once on a scratch complex, so a bad shape
+/// (a mask that cannot be read, a degenerate polygon) stops the replay before anything is
+/// written rather than when its time comes.
+pub fn preflight(replay: &Replay) -> Result<(), ReplayError> {
+    let entries = replay.driver.timeline().entries();
+    for ev in &entries[replay.applied..] {
+        let (Action::PlacePaint, Event::PlacePaint(pp)) =
+            (ev.action, &replay.file.events[ev.event])
+        else {
+            continue;
+        };
+        let attr = ShapeAttributes {
+            density: 1000.0,
+            length_scale: replay.options.spacing,
+            ..Default::default()
+        };
+        build(&replay.options, &mut Complex::default(), &pp.shape, attr)
+            .map_err(|e| shape_error(&replay.file_name, &StrokeFile::event_path(ev.event), e))?;
+    }
+    Ok(())
+}
 
 /// Places `shape` of `material` (default: the file's paint material) with `pigments` on the
 /// canvas; `path` names the event in messages. Returns the volume placed (m³).
@@ -37,14 +75,11 @@ pub fn place(
         temperature: 0.0,
         length_scale: replay.options.spacing,
     };
-    let spacing = replay.options.spacing;
-    let base = replay.options.base_dir.clone();
+    let options = &replay.options;
     let range = replay
         .sim
-        .add_material(|c| add_canvas_paint(c, shape, 0.0, attr, spacing, &base))?
-        .map_err(|e| {
-            ReplayError::Setup(format!("{file}: {path}.shape.{}: {}", e.key, e.message))
-        })?;
+        .add_material(|c| build(options, c, shape, attr))?
+        .map_err(|e| shape_error(&file, path, e))?;
     // Pigment concentrations of the new particles, in the file's pigment order.
     let conc: Vec<f64> = replay
         .file

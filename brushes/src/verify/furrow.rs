@@ -85,9 +85,7 @@ fn run(quick: bool) -> Result<CaseResult, String> {
     let spacing = options.spacing;
     let lambda0 = 4e-4;
     let mut replay = Replay::new(file, CASE, options).map_err(|e| e.to_string())?;
-    let p = &replay.sim.complex.particles;
-    let m0 = p.total_mass();
-    let rest0: f64 = (0..p.len()).map(|i| p.mass[i] / p.density[i]).sum();
+    let m0 = replay.sim.complex.particles.total_mass();
     let end = replay.duration();
     replay.advance_to(end).map_err(|e| e.to_string())?;
     let m1 = replay.sim.complex.particles.total_mass();
@@ -96,7 +94,6 @@ fn run(quick: bool) -> Result<CaseResult, String> {
     let p = &replay.sim.complex.particles;
     let rest: f64 = (0..p.len()).map(|i| p.mass[i] / p.density[i]).sum();
     let drift = (vol - rest).abs() / rest;
-    let _ = rest0;
     // The brush's footprint across the stroke: the flat ferrule's width (12 mm) about y = 1 cm.
     let half = match replay.presets[0].layout {
         crate::brush::layout::Layout::Flat { width, .. } => 0.5 * width,

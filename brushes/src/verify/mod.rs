@@ -1,5 +1,5 @@
 //! Verification cases of the brush fibers, in the form of furrow-core's cases
-//! ([`furrow_core::verify::Case`], [`CaseResult`]), for `furrow verify` to list beside
+//! ([`furrow_core::verify::Case`], [`furrow_core::verify::CaseResult`]), for `furrow verify` to list beside
 //! core's. `quick` variants run in the cargo test suite.
 //!
 //! * `fiber-deflection` ([`deflection`]): static cantilever sag under gravity against
@@ -15,7 +15,7 @@ pub mod drag;
 pub mod energy;
 pub mod furrow;
 
-use furrow_core::verify::{Case, CaseResult};
+use furrow_core::verify::Case;
 
 /// The brush cases, in the order they run.
 pub const CASES: &[Case] = &[
@@ -32,25 +32,3 @@ pub const CASES: &[Case] = &[
         run: furrow::furrow_profile,
     },
 ];
-
-/// Runs every brush case.
-pub fn cases(quick: bool) -> Vec<CaseResult> {
-    CASES.iter().flat_map(|c| (c.run)(quick)).collect()
-}
-
-/// Runs the named brush case (or all when `None`); an unknown name lists the known ones.
-pub fn run(name: Option<&str>, quick: bool) -> Result<Vec<CaseResult>, String> {
-    match name {
-        None => Ok(cases(quick)),
-        Some(n) => CASES
-            .iter()
-            .find(|c| c.name == n)
-            .map(|c| (c.run)(quick))
-            .ok_or_else(|| {
-                format!(
-                    "unknown case '{n}'; known brush cases: {}",
-                    CASES.iter().map(|c| c.name).collect::<Vec<_>>().join(", ")
-                )
-            }),
-    }
-}

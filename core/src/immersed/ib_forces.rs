@@ -152,8 +152,8 @@ pub fn apply_ib_forces(
                 velocity: nv,
             };
             rep.held += 1;
-        } else if let ContactState::Stuck { normal, velocity } = contact[i] {
-            contact[i] = ContactState::Sliding { normal, velocity };
+        } else {
+            contact[i] = contact[i].released();
         }
     }
     rep

@@ -110,30 +110,25 @@ pub fn displacement_rates(
             let spacing = 0.25 * cap.radius.min(size);
             let n = ((len / spacing).ceil() as usize).max(1);
             let dl = len / n as f64;
+            // The section is taken across the axis, so a tilted axis displaces its slanted
+            // section per unit footprint: weight by |axis × ns| (a vertical axis would
+            // displace πr² per unit depth, not handled: fibers press sideways).
+            let along = ((cap.b - cap.a) / len.max(1e-300)).cross(ns).length();
             for s in 0..n {
-                let y = cap.a + (cap.b - cap.a) * ((s as f64 + 0.5) / n as f64);
+                let t = (s as f64 + 0.5) / n as f64;
+                let y = cap.a + (cap.b - cap.a) * t;
                 let height = y.dot(ns) - surface;
                 if height - cap.radius >= film {
                     continue;
                 }
-                let q = y - (y.dot(ns) - surface) * ns;
-                if !inside_triangle(q, xs, ns) {
+                if !inside_triangle(y - height * ns, xs, ns) {
                     continue;
                 }
-                // Length of axis per unit length of footprint: the section is taken across
-                // the axis, so a tilted axis displaces its slanted section; use the
-                // footprint length dl·|axis × ns|-weighted section (a vertical axis would
-                // displace πr² per unit depth, not handled: fibers press sideways).
-                let axis = (cap.b - cap.a) / len.max(1e-300);
-                let along = axis.cross(ns).length();
-                let t = (s as f64 + 0.5) / n as f64;
                 let speed = (cap.va + t * (cap.vb - cap.va)).length();
-                let tau = if speed > 0.0 {
-                    dt.max(cap.radius / speed)
-                } else {
-                    continue;
-                };
-                total += displaced_section(cap.radius, height, film) * dl * along / tau;
+                if speed > 0.0 {
+                    let tau = dt.max(cap.radius / speed);
+                    total += displaced_section(cap.radius, height, film) * dl * along / tau;
+                }
             }
         }
         if total > 0.0 {

@@ -61,14 +61,15 @@ fn gap_under(
     best
 }
 
-/// Runs `settings.diffusion_sweeps` sweeps. `lineage` must have one entry per particle.
+/// Runs `settings.diffusion_sweeps` sweeps. `lineage`, when kept, must have one entry per
+/// particle; without it a scratch one is made, only if some particle is under a fiber.
 pub fn diffuse_volume(
     c: &mut Complex,
     inc: &Incidence,
     contact: &[ContactState],
     capsules: &[Capsule],
     settings: &ImmersedSettings,
-    lineage: &mut Lineage,
+    lineage: Option<&mut Lineage>,
 ) -> DiffusionReport {
     let mut rep = DiffusionReport::default();
     if settings.diffusion_sweeps == 0 || capsules.is_empty() {
@@ -103,6 +104,14 @@ pub fn diffuse_volume(
     if rep.under == 0 {
         return rep;
     }
+    let mut scratch;
+    let lineage = match lineage {
+        Some(l) => l,
+        None => {
+            scratch = Lineage::identity(n);
+            &mut scratch
+        }
+    };
     let mut neighbours: Vec<u32> = Vec::new();
     let mut weights: Vec<f64> = Vec::new();
     for _ in 0..settings.diffusion_sweeps {

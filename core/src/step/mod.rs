@@ -237,6 +237,7 @@ fn plan_for(
     materials: &[Material],
     solids: &[Solid],
     has_sources: bool,
+    immersed: bool,
 ) -> StagePlan {
     let mut used = vec![has_sources; materials.len()];
     for &m in &complex.particles.material {
@@ -255,7 +256,7 @@ fn plan_for(
         heat: has_elements && any(&|m| m.conductivity > 0.0),
         contact: !solids.is_empty(),
         pressure: has_elements,
-        immersed: false,
+        immersed,
     }
 }
 
@@ -302,7 +303,7 @@ impl Simulation {
         solids: Vec<Solid>,
         settings: Settings,
     ) -> Self {
-        let plan = plan_for(&complex, &materials, &solids, false);
+        let plan = plan_for(&complex, &materials, &solids, false, false);
         let n = complex.particles.len();
         let topology = Topology {
             incidence: Incidence::new(&complex),
@@ -348,13 +349,30 @@ impl Simulation {
     /// Adds fluid sources; the stage plan then includes what their fluid needs.
     pub fn with_sources(mut self, sources: Vec<Source>) -> Self {
         self.sources = sources;
+        self.replan();
+        self
+    }
+
+    /// Re-derives the stage plan from the complex, materials, solids, sources and coupling.
+    fn replan(&mut self) {
         self.plan = plan_for(
             &self.complex,
             &self.materials,
             &self.solids,
             !self.sources.is_empty(),
+            self.immersed.is_some(),
         );
-        self
+    }
+
+    /// Rebuilds incidence and DOFs after the topology changed, and sizes the per-particle
+    /// caches to the particles (new ones neutral: μ = γ̇ = 0, free of contact).
+    fn topology_changed(&mut self) {
+        let n = self.complex.particles.len();
+        self.viscosity.resize(n, 0.0);
+        self.shear_rate.resize(n, 0.0);
+        self.contact.resize(n, ContactState::Free);
+        self.topology.incidence = Incidence::new(&self.complex);
+        self.topology.dofs = DofMap::new(&self.complex, &self.topology.incidence);
     }
 
     /// Attaches the fiber coupling (paper §7): from now on each step applies the
@@ -365,7 +383,7 @@ impl Simulation {
             settings,
             ..Immersed::default()
         });
-        self.plan.immersed = true;
+        self.replan();
         self
     }
 
@@ -400,19 +418,8 @@ impl Simulation {
                 .parents
                 .extend((n0..n1).map(|_| Parents::Mixed(Vec::new())));
         }
-        self.viscosity.resize(n1, 0.0);
-        self.shear_rate.resize(n1, 0.0);
-        self.contact.resize(n1, ContactState::Free);
-        self.topology.incidence = Incidence::new(&self.complex);
-        self.topology.dofs = DofMap::new(&self.complex, &self.topology.incidence);
-        let immersed = self.plan.immersed;
-        self.plan = plan_for(
-            &self.complex,
-            &self.materials,
-            &self.solids,
-            !self.sources.is_empty(),
-        );
-        self.plan.immersed = immersed;
+        self.topology_changed();
+        self.replan();
         Ok(out)
     }
 
@@ -484,10 +491,7 @@ impl Simulation {
             }
         }
         if changed {
-            let n = self.complex.particles.len();
-            self.contact.resize(n, ContactState::Free);
-            self.topology.incidence = Incidence::new(&self.complex);
-            self.topology.dofs = DofMap::new(&self.complex, &self.topology.incidence);
+            self.topology_changed();
             if let Err(e) = self.complex.validate() {
                 return Err(StepError::Geometry {
                     step: self.step_index,
@@ -761,9 +765,8 @@ impl Simulation {
         for (f, tri) in self.complex.tris.iter().enumerate() {
             if r[self.topology.dofs.tri(f as u32) as usize] > 0.0 {
                 for &i in tri {
-                    if let ContactState::Stuck { normal, velocity } = self.contact[i as usize] {
-                        self.contact[i as usize] = ContactState::Sliding { normal, velocity };
-                    }
+                    let c = &mut self.contact[i as usize];
+                    *c = c.released();
                 }
             }
         }
@@ -774,14 +777,7 @@ impl Simulation {
         let Some(im) = &self.immersed else {
             return Default::default();
         };
-        let n = self.complex.particles.len();
-        let mut scratch;
-        let lineage = if self.track_lineage {
-            &mut self.lineage
-        } else {
-            scratch = Lineage::identity(n);
-            &mut scratch
-        };
+        let lineage = self.track_lineage.then_some(&mut self.lineage);
         crate::immersed::volume_diffusion::diffuse_volume(
             &mut self.complex,
             &self.topology.incidence,

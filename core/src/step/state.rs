@@ -24,6 +24,17 @@ pub enum ContactState {
     },
 }
 
+impl ContactState {
+    /// The state with static friction let go: a stuck particle slides (keeping the solid's
+    /// normal velocity); free and sliding ones are unchanged.
+    pub fn released(self) -> ContactState {
+        match self {
+            ContactState::Stuck { normal, velocity } => ContactState::Sliding { normal, velocity },
+            other => other,
+        }
+    }
+}
+
 /// Wall-clock seconds spent in each stage, in the order stages first ran.
 #[derive(Clone, Debug, Default)]
 pub struct StageTimes {
