@@ -43,6 +43,7 @@ pub mod immersed;
 pub mod mesh;
 pub mod ops;
 pub mod output;
+pub mod pigment;
 pub mod rheology;
 pub mod scene;
 pub mod solve;
