@@ -46,6 +46,10 @@ pub struct ReplayOptions {
     /// 0.5 mm apart untouched (measured: at most 142 of 2,000 glob particles touched while a
     /// flat brush crossed the globs with a 50 µm band).
     pub ib_band: Option<f64>,
+    /// κΔt of the implicit fiber drag ([`furrow_core::immersed::ImmersedSettings::implicit_drag`]).
+    /// Default 20: without it the viscosity of thick paint smooths the fibers' explicit push
+    /// away and a brush barely carries pigment.
+    pub implicit_drag: f64,
     /// Directory relative paths in the file (mask images) are resolved against.
     pub base_dir: PathBuf,
 }
@@ -56,6 +60,7 @@ impl Default for ReplayOptions {
             spacing: 5e-4,
             rupture_thickness: 2e-6,
             ib_band: None,
+            implicit_drag: 20.0,
             base_dir: PathBuf::from("."),
         }
     }

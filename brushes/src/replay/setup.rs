@@ -97,6 +97,7 @@ pub fn build_simulation(
     let sim = Simulation::new(complex, materials, vec![canvas], settings).with_immersed(
         ImmersedSettings {
             band: options.ib_band.unwrap_or(h),
+            implicit_drag: options.implicit_drag,
             ..ImmersedSettings::default()
         },
     );

@@ -6,8 +6,9 @@
 //!
 //! - the radial part approaching the axis is removed, `u ← u − δ min(0, u·n) n`, with n the
 //!   unit vector from the axis to the particle, so paint is pushed aside and not run through;
-//! - a particle inside the capsule is given at least the radial speed `δ (r − d)/Δt` that
-//!   takes it out over the step;
+//! - a particle inside the capsule is given at least the radial speed `δ (r − d)/τ`,
+//!   `τ = max(Δt, r/max(|w| + |u|, 1 cm/s))`: out within the step, but never faster than the
+//!   fiber and the paint move relative to the canvas, so the push-out cannot shrink the CFL step;
 //! - the rest of u (along the axis and around it) is damped by `δ β_t`, the drag of the fiber
 //!   on the paint it touches (β_t = [`ImmersedSettings::tangential_drag`]).
 //!
@@ -15,14 +16,15 @@
 //! solid (`(v − v_s)·n_s ≥ 0`), and a stuck particle the fiber touches is released to sliding
 //! (the fiber shears the paint under it; its friction is still applied next step).
 //!
-//! **Held particles** (experimental, off by default). Where δ ≥ [`ImmersedSettings::hold`]
-//! the corrected velocity is held
-//! through the step's implicit solves (the particle becomes a Dirichlet value of the
-//! viscosity solve and is not moved by the projection, like paint stuck to a moving solid):
-//! an explicit velocity change alone is smoothed away by the implicit viscosity of thick
-//! paint (μΔt/(ρh²) ≈ 160 for brush paint at h = 0.5 mm, Δt = 1 ms), and a brush crossing
-//! two globs moved their pigment centroids by 0.07 mm in 28 mm of stroke. As a force
-//! this is `f_i = ρ W_i Δv_i/Δt`, immersed-boundary spreading with a cosine delta.
+//! **Implicit drag** ([`ImmersedSettings::implicit_drag`], κΔt > 0). An explicit velocity
+//! change alone is smoothed away by the implicit viscosity of thick paint (μΔt/(ρh²) ≈ 160
+//! for brush paint at h = 0.5 mm, Δt = 1 ms): a brush crossing two globs moved their pigment
+//! centroids by 0.07 mm in 28 mm of stroke. So each touched particle also gets a drag weight
+//! δκΔt and a target velocity (the corrected velocity with β_t = 1: the fiber's velocity less
+//! the part leaving it), which the viscosity solve adds as `W κΔt δ (u − u_target)` — the
+//! immersed-boundary force `f = ρWκδ(w − u)` taken implicitly, so it is stable for any κ.
+//! (Holding the corrected velocity as a Dirichlet value instead, tried first, made the
+//! pressure CG diverge within 0.31 s of the glob drag.)
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -30,6 +32,9 @@ use rayon::prelude::*;
 use super::capsule_grid::CapsuleGrid;
 use super::{Capsule, ImmersedSettings};
 use crate::step::ContactState;
+
+/// Slowest push-out speed (m/s) of paint inside a fiber at rest.
+pub const PUSH_OUT_FLOOR: f64 = 0.01;
 
 /// What the immersed-boundary forces did in one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -40,8 +45,8 @@ pub struct IbReport {
     pub inside: usize,
     /// Σ m |Δv| (kg m/s): the impulse magnitude the fibers gave.
     pub impulse: f64,
-    /// Particles whose corrected velocity is held through the implicit solves.
-    pub held: usize,
+    /// Particles given an implicit drag toward the fiber.
+    pub dragged: usize,
 }
 
 /// The smoothed delta of the band: 1 inside the capsule, a cosine to 0 over `band`.
@@ -92,7 +97,12 @@ pub fn corrected_velocity(
     let mut rest = u - un * n;
     let mut un_new = un - delta * un.min(0.0);
     if d < c.radius {
-        un_new = un_new.max(delta * (c.radius - d) / dt);
+        // Out over one step, but no faster than the fiber moves (or 1 cm/s for a fiber at
+        // rest): a speed (r − d)/Δt would feed back into the CFL step and halve Δt every
+        // step (measured: Δt fell from 1 ms to 20 µs within 0.03 s of the glob drag).
+        let speed = (w.length() + u.length()).max(PUSH_OUT_FLOOR);
+        let tau = dt.max(c.radius / speed);
+        un_new = un_new.max(delta * (c.radius - d) / tau);
     }
     rest *= 1.0 - delta * settings.tangential_drag;
     u = un_new * n + rest;
@@ -112,8 +122,14 @@ pub fn apply_ib_forces(
     grid: &CapsuleGrid,
     settings: &ImmersedSettings,
     dt: f64,
+    drag: &mut Vec<(f64, DVec3)>,
 ) -> IbReport {
-    let out: Vec<Option<(DVec3, bool, bool, DVec3)>> = (0..x.len())
+    let implicit = settings.implicit_drag > 0.0;
+    let full = ImmersedSettings {
+        tangential_drag: 1.0,
+        ..*settings
+    };
+    let out: Vec<Option<(DVec3, bool, f64, DVec3)>> = (0..x.len())
         .into_par_iter()
         .map(|i| {
             let hit = grid.nearest(capsules, x[i], settings.band)?;
@@ -130,30 +146,40 @@ pub fn apply_ib_forces(
                     nv -= into * ns;
                 }
             }
-            let delta = smoothed_delta(hit.distance, c.radius, settings.band);
-            let held = delta >= settings.hold;
-            let axis_n = (x[i] - hit.point).normalize_or_zero();
-            Some((nv, hit.distance < c.radius, held, normal.unwrap_or(axis_n)))
+            let (weight, mut target) = if implicit {
+                let delta = smoothed_delta(hit.distance, c.radius, settings.band);
+                let t = corrected_velocity(c, hit.s, hit.point, x[i], v[i], dt, &full);
+                (delta * settings.implicit_drag, t)
+            } else {
+                (0.0, nv)
+            };
+            if let Some(ns) = normal {
+                let into = (target - vs).dot(ns);
+                if into < 0.0 {
+                    target -= into * ns;
+                }
+            }
+            Some((nv, hit.distance < c.radius, weight, target))
         })
         .collect();
+    drag.clear();
+    if implicit {
+        drag.resize(x.len(), (0.0, DVec3::ZERO));
+    }
     // Fold in index order (deterministic impulse sum).
     let mut rep = IbReport::default();
     for (i, o) in out.into_iter().enumerate() {
-        let Some((nv, inside, held, hold_normal)) = o else {
+        let Some((nv, inside, weight, target)) = o else {
             continue;
         };
         rep.touched += 1;
         rep.inside += inside as usize;
         rep.impulse += mass[i] * (nv - v[i]).length();
         v[i] = nv;
-        if held {
-            contact[i] = ContactState::Stuck {
-                normal: hold_normal,
-                velocity: nv,
-            };
-            rep.held += 1;
-        } else {
-            contact[i] = contact[i].released();
+        contact[i] = contact[i].released();
+        if weight > 0.0 {
+            drag[i] = (weight, target);
+            rep.dragged += 1;
         }
     }
     rep
@@ -168,7 +194,6 @@ mod tests {
         ImmersedSettings {
             band: 1e-4,
             tangential_drag: 0.5,
-            hold: 2.0,
             ..ImmersedSettings::default()
         }
     }
@@ -204,7 +229,9 @@ mod tests {
     #[test]
     fn paint_inside_leaves_over_one_step_and_band_edge_is_untouched() {
         let s = settings();
-        let c = fiber(DVec3::ZERO);
+        // A fiber sweeping along its axis at 0.1 m/s crosses its radius in 1 ms = Δt: the
+        // paint inside leaves within the step.
+        let c = fiber(DVec3::new(0.1, 0.0, 0.0));
         let x = DVec3::new(5e-3, 0.0, 4e-5);
         let (sp, y) = closest_on_segment(c.a, c.b, x);
         let dt = 1e-3;
@@ -214,6 +241,21 @@ mod tests {
         let (sp, y) = closest_on_segment(c.a, c.b, x);
         let v = DVec3::new(0.3, -0.1, -0.2);
         assert_eq!(corrected_velocity(&c, sp, y, x, v, dt, &s), v);
+    }
+
+    /// Regression: the push-out speed (r − d)/Δt grew as Δt shrank, and through the CFL rule
+    /// shrank Δt further (the glob drag's Δt fell 50× in 0.03 s, then the pressure CG failed).
+    #[test]
+    fn push_out_speed_does_not_grow_as_the_step_shrinks() {
+        let s = settings();
+        let c = fiber(DVec3::ZERO);
+        let x = DVec3::new(5e-3, 0.0, 4e-5);
+        let (sp, y) = closest_on_segment(c.a, c.b, x);
+        let slow = corrected_velocity(&c, sp, y, x, DVec3::ZERO, 1e-3, &s).z;
+        let fast = corrected_velocity(&c, sp, y, x, DVec3::ZERO, 1e-6, &s).z;
+        assert_eq!(slow, fast);
+        // A fiber at rest pushes out at (r − d)/(r / 1 cm/s).
+        assert!((slow - (1e-4 - 4e-5) / (1e-4 / PUSH_OUT_FLOOR)).abs() < 1e-15, "{slow}");
     }
 
     #[test]
@@ -235,7 +277,10 @@ mod tests {
             normal: DVec3::Z,
             velocity: DVec3::ZERO,
         }];
-        let rep = apply_ib_forces(&x, &mut v, &[1.0], &mut contact, &caps, &grid, &s, 1e-3);
+        let mut drag = Vec::new();
+        let rep = apply_ib_forces(
+            &x, &mut v, &[1.0], &mut contact, &caps, &grid, &s, 1e-3, &mut drag,
+        );
         assert_eq!(rep.touched, 1);
         assert!(v[0].z >= 0.0, "{}", v[0]);
         assert!(matches!(contact[0], ContactState::Sliding { .. }));

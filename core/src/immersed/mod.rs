@@ -41,16 +41,17 @@ pub struct ImmersedSettings {
     pub diffusion_sweeps: usize,
     /// Thinnest film (m) the diffusion leaves under a fiber pressed onto the solid.
     pub min_film: f64,
-    /// Smallest δ at which a particle's corrected velocity is held through the implicit
-    /// solves (> 1 = never, the default; see [`ib_forces`]). Experimental: holding from
-    /// δ = ½ made a flat brush drag two globs into 154 triangles and 2 segments by
-    /// t = 0.3 s of `assets/strokes/glob-drag.json`, but then Δt collapsed and the pressure
-    /// CG diverged at t = 0.309 s.
-    pub hold: f64,
+    /// κΔt of the implicit fiber drag (0 = off, the default): the viscosity solve adds
+    /// `W_d κΔt δ_d (u_d − w_d)` to each DOF near a fiber, pulling the paint toward the
+    /// fiber's velocity w_d (less the part leaving the fiber) inside the same SPD system as
+    /// the viscous stress, so thick paint is carried rather than the explicit correction
+    /// being smoothed away (see [`ib_forces`]). κΔt = 20 makes paint inside a fiber move at
+    /// 95 % of the fiber's speed even with no viscosity to spread it.
+    pub implicit_drag: f64,
 }
 
 impl Default for ImmersedSettings {
-    /// h_IB = 50 µm, β_t = 0.5, γ_div = 1, 8 sweeps, 1 µm floor film, nothing held.
+    /// h_IB = 50 µm, β_t = 0.5, γ_div = 1, 8 sweeps, 1 µm floor film, no implicit drag.
     fn default() -> Self {
         ImmersedSettings {
             band: 5e-5,
@@ -58,7 +59,7 @@ impl Default for ImmersedSettings {
             target_divergence: 1.0,
             diffusion_sweeps: 8,
             min_film: 1e-6,
-            hold: f64::INFINITY,
+            implicit_drag: 0.0,
         }
     }
 }
@@ -72,6 +73,9 @@ pub struct Immersed {
     pub settings: ImmersedSettings,
     /// What the last step's stages did.
     pub last: ImmersedReport,
+    /// Per particle, for this step's viscosity solve: the implicit drag weight δκΔt and the
+    /// velocity it pulls toward (empty when the implicit drag is off).
+    pub drag: Vec<(f64, DVec3)>,
 }
 
 /// The coupling stages' figures for one step.

@@ -729,10 +729,11 @@ impl Simulation {
     }
 
     fn immersed_forces(&mut self, dt: f64) -> crate::immersed::IbReport {
-        let Some(im) = &self.immersed else {
+        let Some(im) = &mut self.immersed else {
             return Default::default();
         };
         if im.capsules.is_empty() {
+            im.drag.clear();
             return Default::default();
         }
         let grid = crate::immersed::capsule_grid::CapsuleGrid::new(&im.capsules, im.settings.band);
@@ -746,6 +747,7 @@ impl Simulation {
             &grid,
             &im.settings,
             dt,
+            &mut im.drag,
         )
     }
 

@@ -96,6 +96,32 @@ pub fn fixed_dofs(sim: &Simulation) -> (Vec<bool>, Vec<DVec3>) {
     (fixed, val)
 }
 
+/// Per DOF, the implicit drag coefficient c_d = κΔt δ (averaged from the particles like any
+/// transfer) and its target velocity (the c-weighted mean of the particles' targets); `None`
+/// when no fiber drags this step.
+fn fiber_drag(sim: &Simulation, frame: &Frame) -> Option<(Vec<f64>, Vec<DVec3>)> {
+    let drag = &sim.immersed.as_ref()?.drag;
+    if drag.len() != sim.complex.particles.len() || drag.iter().all(|d| d.0 == 0.0) {
+        return None;
+    }
+    let weight: Vec<f64> = drag.iter().map(|d| d.0).collect();
+    let c = frame.transfer.to_dofs(&weight);
+    let target = [0, 1, 2].map(|k| {
+        let wt: Vec<f64> = drag.iter().map(|d| d.0 * d.1[k]).collect();
+        frame.transfer.to_dofs(&wt)
+    });
+    let t = (0..c.len())
+        .map(|d| {
+            if c[d] > 0.0 {
+                DVec3::new(target[0][d], target[1][d], target[2][d]) / c[d]
+            } else {
+                DVec3::ZERO
+            }
+        })
+        .collect();
+    Some((c, t))
+}
+
 /// Stage 6: explicit `∇·(μ∇uᵀ)` then the implicit solve of Eq. 6.
 pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(), StepError> {
     let n_dofs = sim.topology.dofs.len;
@@ -151,19 +177,30 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
         .map(|(m, v)| dt * m * v)
         .collect();
     let (fixed, fixed_val) = fixed_dofs(sim);
+    // Implicit fiber drag (paper §7 forces taken implicitly, `immersed::ib_forces`): the
+    // mass diagonal W_d grows to W_d(1 + c_d) and the right side gains W_d c_d w_d.
+    let drag = fiber_drag(sim, frame);
+    let wd_drag: Vec<f64> = match &drag {
+        Some((c, _)) => wd.iter().zip(c).map(|(w, c)| w * (1.0 + c)).collect(),
+        None => wd.to_vec(),
+    };
     let nm = assemble_viscosity_system(
         &sim.complex,
         &frame.geometry,
         &sim.topology.dofs,
         &frame.diffusion,
-        wd,
+        &wd_drag,
         &tet_coef,
         &codim_metric,
         &fixed,
     )
     .map_err(|cause| sim.assembly_error("viscosity", cause))?;
     let mut rhs: Vec<f64> = (0..3 * n_dofs)
-        .map(|r| wd[r / 3] * u_star[r % 3][r / 3])
+        .map(|r| {
+            let (d, k) = (r / 3, r % 3);
+            let pull = drag.as_ref().map_or(0.0, |(c, t)| c[d] * t[d][k]);
+            wd[d] * (u_star[k][d] + pull)
+        })
         .collect();
     let xf: Vec<f64> = (0..3 * n_dofs).map(|r| fixed_val[r / 3][r % 3]).collect();
     nm.eliminate_rhs(&mut rhs, &xf);
