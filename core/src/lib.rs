@@ -11,8 +11,8 @@
 //! Map: [`complex`] (particles, elements, DOFs, control volumes), [`ops`] (G, G_N,
 //! transfers, assembly), [`solve`] (PCG, preconditioners, direct Cholesky), [`rheology`]
 //! (viscosity laws, presets), [`contact`] (kinematic solids, friction), [`step`] (the time
-//! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`verify`]
-//! (closed-form verification cases).
+//! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`raster`]
+//! (paint height and pigment per canvas pixel), [`verify`] (closed-form verification cases).
 //!
 //! ```
 //! use furrow_core::scene::{spec::DEMO_SCENE, Scene};
@@ -44,6 +44,7 @@ pub mod mesh;
 pub mod ops;
 pub mod output;
 pub mod pigment;
+pub mod raster;
 pub mod rheology;
 pub mod scene;
 pub mod solve;
