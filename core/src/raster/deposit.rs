@@ -120,13 +120,7 @@ impl Prim {
     /// Deposits the prim on rows `[r0, r1)` of a grid `cols` wide: returns the band's height
     /// contributions (row-major, `(r1 − r0) × cols`) and, when `pigment` is not empty, the
     /// height × pigment contributions (`× pigment.len()`).
-    pub fn band(
-        &self,
-        r0: usize,
-        r1: usize,
-        cols: usize,
-        pigment: &[f64],
-    ) -> (Vec<f64>, Vec<f64>) {
+    pub fn band(&self, r0: usize, r1: usize, cols: usize, pigment: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let w = pigment.len();
         let mut h = vec![0.0; (r1 - r0) * cols];
         let mut c = vec![0.0; (r1 - r0) * cols * w];
@@ -175,9 +169,11 @@ impl Prim {
                     self.at(centre)
                 } else {
                     let corner = [x, y];
-                    slab.clip(0, x, false)
-                        .clip(0, x + 1.0, true)
-                        .integrate(corner, self.at(corner), self.g)
+                    slab.clip(0, x, false).clip(0, x + 1.0, true).integrate(
+                        corner,
+                        self.at(corner),
+                        self.g,
+                    )
                 };
                 if v == 0.0 {
                     continue;

@@ -167,10 +167,7 @@ impl RasterGrid {
     pub fn pixel_rect(&self, col: usize, row: usize) -> ([f64; 2], [f64; 2]) {
         let (dx, dy) = (self.dx(), self.dy());
         (
-            [
-                self.x0 + col as f64 * dx,
-                self.y1 - (row + 1) as f64 * dy,
-            ],
+            [self.x0 + col as f64 * dx, self.y1 - (row + 1) as f64 * dy],
             [self.x0 + (col + 1) as f64 * dx, self.y1 - row as f64 * dy],
         )
     }

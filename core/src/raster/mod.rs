@@ -202,9 +202,8 @@ pub fn rasterize(
     kinds.extend((0..complex.segs.len()).map(Kind::Seg));
     for i in 0..n {
         if inc.is_point(i) {
-            if !(p.mass[i] > 0.0 && p.mass[i].is_finite())
-                || !(p.density[i] > 0.0 && p.density[i].is_finite())
-            {
+            let positive = |v: f64| v > 0.0 && v.is_finite();
+            if !(positive(p.mass[i]) && positive(p.density[i])) {
                 return Err(RasterError::BadParticle {
                     particle: i,
                     what: format!(
@@ -277,7 +276,14 @@ pub fn rasterize(
             for &k in &list[start[b]..start[b + 1]] {
                 let q = &prims[k as usize];
                 let e = q.element as usize;
-                q.deposit(r0, r1, cols, &mut h, &mut c, &pigment[e * width..(e + 1) * width]);
+                q.deposit(
+                    r0,
+                    r1,
+                    cols,
+                    &mut h,
+                    &mut c,
+                    &pigment[e * width..(e + 1) * width],
+                );
             }
             if width > 0 {
                 for (hi, ci) in h.iter().zip(c.chunks_exact_mut(width)) {
@@ -408,7 +414,12 @@ fn element(
             let x = positions(c, vs);
             let l = vs.map(|v| p.thickness[v as usize]);
             let (v, fp) = sheet::sheet_footprints(x, l);
-            (v, fp, (x[0] + x[1] + x[2]) / 3.0, mean_row(values, width, &vs, &l))
+            (
+                v,
+                fp,
+                (x[0] + x[1] + x[2]) / 3.0,
+                mean_row(values, width, &vs, &l),
+            )
         }
         Kind::Seg(s) => {
             let vs = c.segs[s];
@@ -433,8 +444,14 @@ fn element(
     if !(volume > 0.0) {
         return out;
     }
-    let prims = normalised(&footprints, volume, e, grid)
-        .or_else(|| normalised(&droplet::droplet_footprints(centre, volume), volume, e, grid));
+    let prims = normalised(&footprints, volume, e, grid).or_else(|| {
+        normalised(
+            &droplet::droplet_footprints(centre, volume),
+            volume,
+            e,
+            grid,
+        )
+    });
     match prims {
         Some(prims) => out.prims = prims,
         None => out.lost = volume,

@@ -46,7 +46,11 @@ pub fn sheet_footprints(x: [DVec3; 3], lambda: [f64; 3]) -> (f64, Vec<Footprint>
     let (k, e_max) = (0..3)
         .map(|k| (k, len(p[k], p[(k + 1) % 3])))
         .fold((0, -1.0), |best, e| if e.1 > best.1 { e } else { best });
-    let nz = if area > 0.0 { (proj / area).min(1.0) } else { 1.0 };
+    let nz = if area > 0.0 {
+        (proj / area).min(1.0)
+    } else {
+        1.0
+    };
     let widening = mean * (1.0 - nz * nz).max(0.0).sqrt();
     let width = if e_max > 0.0 { 2.0 * proj / e_max } else { 0.0 };
     if widening <= width {

@@ -99,7 +99,12 @@ fn conserves(name: &str, c: &Complex, grids: &[RasterGrid], outside: bool, tol: 
             r.total_volume(),
             r.volume_outside
         );
-        assert!(err <= tol, "{name} {}×{}: relative error {err:e}", g.cols, g.rows);
+        assert!(
+            err <= tol,
+            "{name} {}×{}: relative error {err:e}",
+            g.cols,
+            g.rows
+        );
         assert!(r.height.iter().all(|h| h.is_finite() && *h >= -1e-18));
         if !outside {
             assert!(
@@ -137,7 +142,10 @@ fn raster_triangle_layer_conserves_volume_and_is_flat() {
             let (lo, hi) = g.pixel_rect(col, row);
             if lo[0] >= 0.001 && hi[0] <= 0.011 && lo[1] >= 0.002 && hi[1] <= 0.007 {
                 let h = r.height_at(col, row);
-                assert!((h - lambda).abs() <= 1e-9 * lambda, "pixel ({col}, {row}): {h}");
+                assert!(
+                    (h - lambda).abs() <= 1e-9 * lambda,
+                    "pixel ({col}, {row}): {h}"
+                );
                 interior += 1;
             }
         }
@@ -167,7 +175,10 @@ fn raster_tilted_layer_has_column_lambda_over_cos() {
             let (lo, hi) = g.pixel_rect(col, row);
             if lo[0] >= 0.0 && hi[0] <= 0.01 && lo[1] >= 0.0 && hi[1] <= ymax {
                 let h = r.height_at(col, row);
-                assert!((h - want).abs() <= 1e-9 * want, "({col}, {row}): {h} vs {want}");
+                assert!(
+                    (h - want).abs() <= 1e-9 * want,
+                    "({col}, {row}): {h} vs {want}"
+                );
                 checked += 1;
             }
         }
@@ -207,7 +218,13 @@ fn raster_droplets_conserve_volume_and_report_outside() {
         assert!((r.volume_outside - 0.5e-9).abs() < 1e-12 * 1e-9);
         assert!((r.total_volume() - 0.5e-9).abs() < 1e-12 * 1e-9);
     }
-    conserves("edge droplet", &d, &grids(0.0, 0.0, 0.008, 0.008), true, 1e-9);
+    conserves(
+        "edge droplet",
+        &d,
+        &grids(0.0, 0.0, 0.008, 0.008),
+        true,
+        1e-9,
+    );
 }
 
 fn mixed() -> Complex {
@@ -254,7 +271,11 @@ fn raster_mixed_complex_conserves_volume_and_pigment() {
     let p = &c.particles;
     let ch = &p.channels[0];
     let want: Vec<f64> = (0..2)
-        .map(|k| (0..p.len()).map(|i| p.mass[i] / RHO * ch.data[2 * i + k]).sum())
+        .map(|k| {
+            (0..p.len())
+                .map(|i| p.mass[i] / RHO * ch.data[2 * i + k])
+                .sum()
+        })
         .collect();
     for g in grids(0.0, 0.0, 0.012, 0.01) {
         let r = rasterize(&c, Some("pigment"), &g).unwrap();
@@ -286,7 +307,9 @@ fn raster_flattened_glob_matches_its_dome() {
     let g = RasterGrid::covering(-5e-3, -5e-3, 5e-3, 5e-3, 100, 100).unwrap();
     let r = rasterize(&c, None, &g).unwrap();
     // Centre: the four pixels around the axis.
-    let centre = (r.height_at(49, 49) + r.height_at(50, 49) + r.height_at(49, 50) + r.height_at(50, 50)) / 4.0;
+    let centre =
+        (r.height_at(49, 49) + r.height_at(50, 49) + r.height_at(49, 50) + r.height_at(50, 50))
+            / 4.0;
     eprintln!("dome centre {centre:e} m vs {h:e} m");
     assert!((centre - h).abs() < 0.03 * h, "centre {centre} vs {h}");
     // Mean height on the ring d ∈ [0.4, 0.6] r within a few % of the ellipsoid's.
@@ -302,7 +325,11 @@ fn raster_flattened_glob_matches_its_dome() {
             }
         }
     }
-    eprintln!("dome ring d ∈ [0.4, 0.6] r: {:e} vs {:e} over {n} pixels", got / n as f64, want / n as f64);
+    eprintln!(
+        "dome ring d ∈ [0.4, 0.6] r: {:e} vs {:e} over {n} pixels",
+        got / n as f64,
+        want / n as f64
+    );
     assert!((got - want).abs() < 0.05 * want);
     // Nothing beyond the radius, nothing taller than h.
     assert!(r.max_height() <= h * (1.0 + 1e-9));
@@ -335,9 +362,15 @@ fn raster_two_halves_give_their_pigments() {
             let [x, _] = g.pixel_center(col, row);
             let q = r.pigment_at(col, row);
             if x < 0.0045 - 0.5e-4 {
-                assert!((q[0] - 1.0).abs() < 1e-12 && q[1].abs() < 1e-12, "({col}, {row}) {q:?}");
+                assert!(
+                    (q[0] - 1.0).abs() < 1e-12 && q[1].abs() < 1e-12,
+                    "({col}, {row}) {q:?}"
+                );
             } else if x > 0.005 + 0.5e-4 {
-                assert!(q[0].abs() < 1e-12 && (q[1] - 1.0).abs() < 1e-12, "({col}, {row}) {q:?}");
+                assert!(
+                    q[0].abs() < 1e-12 && (q[1] - 1.0).abs() < 1e-12,
+                    "({col}, {row}) {q:?}"
+                );
             } else {
                 // The band of triangles joining the halves mixes them by volume.
                 assert!((q[0] + q[1] - 1.0).abs() < 1e-12, "({col}, {row}) {q:?}");
@@ -350,8 +383,13 @@ fn raster_two_halves_give_their_pigments() {
     assert!(q[0] > 0.2 && q[0] < 0.8, "{q:?}");
     // Pigment amount: Σ H c ΔxΔy = Σ (m/ρ) c.
     let p = &c.particles;
-    let want: f64 = (0..n).map(|i| p.mass[i] / RHO * p.channels[0].data[2 * i]).sum();
-    let got: f64 = (0..g.len()).map(|i| r.height[i] * r.pigment[2 * i]).sum::<f64>() * g.pixel_area();
+    let want: f64 = (0..n)
+        .map(|i| p.mass[i] / RHO * p.channels[0].data[2 * i])
+        .sum();
+    let got: f64 = (0..g.len())
+        .map(|i| r.height[i] * r.pigment[2 * i])
+        .sum::<f64>()
+        * g.pixel_area();
     assert!((got - want).abs() < 1e-9 * want);
 }
 
@@ -385,14 +423,48 @@ fn raster_edge_on_elements_stay_bounded() {
     let lambda = 2e-4;
     let h = 3e-3;
     let area = 0.5 * 4e-3 * h;
-    let a = c.particles.push(DVec3::new(0.002, 0.005, 0.0), DVec3::ZERO, 0.0, RHO, lambda, 0.0, 1e-3, 0);
-    let b = c.particles.push(DVec3::new(0.006, 0.005, 0.0), DVec3::ZERO, 0.0, RHO, lambda, 0.0, 1e-3, 0);
-    let d = c.particles.push(DVec3::new(0.004, 0.005, h), DVec3::ZERO, 0.0, RHO, lambda, 0.0, 1e-3, 0);
+    let a = c.particles.push(
+        DVec3::new(0.002, 0.005, 0.0),
+        DVec3::ZERO,
+        0.0,
+        RHO,
+        lambda,
+        0.0,
+        1e-3,
+        0,
+    );
+    let b = c.particles.push(
+        DVec3::new(0.006, 0.005, 0.0),
+        DVec3::ZERO,
+        0.0,
+        RHO,
+        lambda,
+        0.0,
+        1e-3,
+        0,
+    );
+    let d = c.particles.push(
+        DVec3::new(0.004, 0.005, h),
+        DVec3::ZERO,
+        0.0,
+        RHO,
+        lambda,
+        0.0,
+        1e-3,
+        0,
+    );
     c.tris.push([a, b, d]);
     for i in [a, b, d] {
         c.particles.mass[i as usize] = RHO * lambda * area / 3.0;
     }
-    filament(&mut c, &[DVec3::new(0.008, 0.002, 0.0), DVec3::new(0.008, 0.002, 2e-3)], 3e-4);
+    filament(
+        &mut c,
+        &[
+            DVec3::new(0.008, 0.002, 0.0),
+            DVec3::new(0.008, 0.002, 2e-3),
+        ],
+        3e-4,
+    );
     // A tet nearly in the plane x = 0.003 (x spread 1e-6 m).
     let base = c.particles.len() as u32;
     for x in [
@@ -401,7 +473,8 @@ fn raster_edge_on_elements_stay_bounded() {
         DVec3::new(0.003, 0.0085, 1e-3),
         DVec3::new(0.003 + 1e-6, 0.0085, 0.4e-3),
     ] {
-        c.particles.push(x, DVec3::ZERO, 0.0, RHO, 0.0, 0.0, 1e-3, 0);
+        c.particles
+            .push(x, DVec3::ZERO, 0.0, RHO, 0.0, 0.0, 1e-3, 0);
     }
     c.tets.push([base, base + 1, base + 2, base + 3]);
     if c.tet_signed_volume(0) < 0.0 {
@@ -417,7 +490,13 @@ fn raster_edge_on_elements_stay_bounded() {
     for g in grids(0.0, 0.0, 0.01, 0.01) {
         let r = rasterize(&c, None, &g).unwrap();
         // No column taller than the tallest element (3 mm) plus its thickness.
-        assert!(r.max_height() < h + lambda, "{}×{}: {}", g.cols, g.rows, r.max_height());
+        assert!(
+            r.max_height() < h + lambda,
+            "{}×{}: {}",
+            g.cols,
+            g.rows,
+            r.max_height()
+        );
     }
 }
 
@@ -429,29 +508,47 @@ fn raster_errors_are_reported_not_panicked() {
         rasterize(&c, Some("glaze"), &g),
         Err(RasterError::MissingChannel { ref name, ref available }) if name == "glaze" && available == "pigment"
     ));
-    let bad = RasterGrid {
-        cols: 0,
-        ..g
-    };
-    assert!(matches!(rasterize(&c, None, &bad), Err(RasterError::Grid(_))));
+    let bad = RasterGrid { cols: 0, ..g };
+    assert!(matches!(
+        rasterize(&c, None, &bad),
+        Err(RasterError::Grid(_))
+    ));
     assert!(RasterGrid::covering(0.0, 0.0, f64::NAN, 1.0, 4, 4).is_err());
     assert!(RasterGrid::covering(0.0, 1.0, 1.0, 1.0, 4, 4).is_err());
     assert!(RasterGrid::with_pixel_size(0.0, 0.0, 1.0, 1.0, 0.0).is_err());
     c.particles.channels[0].data.pop();
-    assert!(matches!(rasterize(&c, Some("pigment"), &g), Err(RasterError::ChannelLength { .. })));
+    assert!(matches!(
+        rasterize(&c, Some("pigment"), &g),
+        Err(RasterError::ChannelLength { .. })
+    ));
     let mut c = mixed();
     c.particles.x[3].y = f64::NAN;
-    assert!(matches!(rasterize(&c, None, &g), Err(RasterError::BadParticle { particle: 3, .. })));
+    assert!(matches!(
+        rasterize(&c, None, &g),
+        Err(RasterError::BadParticle { particle: 3, .. })
+    ));
     let mut c = mixed();
     c.particles.thickness[0] = -1.0;
-    assert!(matches!(rasterize(&c, None, &g), Err(RasterError::BadParticle { particle: 0, .. })));
+    assert!(matches!(
+        rasterize(&c, None, &g),
+        Err(RasterError::BadParticle { particle: 0, .. })
+    ));
     let mut c = mixed();
     c.segs.push([0, 1_000_000]);
-    assert!(matches!(rasterize(&c, None, &g), Err(RasterError::BadIndex { kind: "segment", .. })));
+    assert!(matches!(
+        rasterize(&c, None, &g),
+        Err(RasterError::BadIndex {
+            kind: "segment",
+            ..
+        })
+    ));
     let mut c = mixed();
     let last = c.particles.len() - 1;
     c.particles.mass[last] = 0.0;
-    assert!(matches!(rasterize(&c, None, &g), Err(RasterError::BadParticle { .. })));
+    assert!(matches!(
+        rasterize(&c, None, &g),
+        Err(RasterError::BadParticle { .. })
+    ));
     // A bare canvas is fine: zero height, zero pigment.
     let mut e = Complex::default();
     e.particles.channels.push(Channel {
@@ -461,7 +558,10 @@ fn raster_errors_are_reported_not_panicked() {
     });
     let r = rasterize(&e, Some("pigment"), &g).unwrap();
     assert!(r.height.iter().all(|&h| h == 0.0) && r.pigment.iter().all(|&q| q == 0.0));
-    assert_eq!((r.total_volume(), r.paint_volume, r.volume_outside), (0.0, 0.0, 0.0));
+    assert_eq!(
+        (r.total_volume(), r.paint_volume, r.volume_outside),
+        (0.0, 0.0, 0.0)
+    );
     let _ = PI;
 }
 

@@ -73,7 +73,10 @@ pub fn tet_footprints(x: [DVec3; 4]) -> Option<Vec<Footprint>> {
         }
         let s = oa / (oa - ob);
         let u = oc / (oc - od);
-        let apex = [p[a][0] + s * (p[b][0] - p[a][0]), p[a][1] + s * (p[b][1] - p[a][1])];
+        let apex = [
+            p[a][0] + s * (p[b][0] - p[a][0]),
+            p[a][1] + s * (p[b][1] - p[a][1]),
+        ];
         let t = ((z[a] + s * (z[b] - z[a])) - (z[c] + u * (z[d] - z[c]))).abs();
         let fan = |m: usize, n: usize| Footprint {
             p: [apex, p[m], p[n]],
