@@ -7,10 +7,13 @@
 //! projected triangle: the footprint carries the corner thicknesses λ_i, and the rasteriser's
 //! rescale to V supplies the `1/|n_z| = A / A_proj` factor.
 //!
-//! A nearly vertical sheet would concentrate its volume on a sliver: when the widening of
-//! the true footprint by the thickness, `λ̄ |n_xy|`, exceeds the projected triangle's own
-//! width `2 A_proj / e_max`, the sheet is laid instead as a [`strip`] of that width along its
-//! longest projected edge, through the projected centroid.
+//! A nearly vertical sheet would concentrate its volume on a sliver. Inside a tiled sheet
+//! `λ/|n_z|` over the projected triangles is exact however steep the sheet (the neighbours
+//! tile the plane), so the footprint changes only when the widening of the true footprint by
+//! the thickness, `λ̄ |n_xy|`, exceeds [`EDGE_ON`] times the projected triangle's own width
+//! `2 A_proj / e_max` (for λ̄ ≈ half the spacing: tilts beyond about 80°). The sheet is then
+//! laid as a [`strip`] of width `λ̄ |n_xy|` along its longest projected edge, through the
+//! projected centroid, of uniform column: its column is bounded by about its own height.
 //!
 //! ```
 //! use furrow_core::raster::sheet::sheet_footprints;
@@ -30,6 +33,10 @@
 use glam::DVec3;
 
 use super::footprint::{Footprint, strip};
+
+/// How many times wider than the projected triangle the thickness must spread it before a
+/// sheet is laid as a strip (see the module docs).
+pub const EDGE_ON: f64 = 4.0;
 
 /// The sheet volume `A · mean(λ)` (m³) and its footprints, for corner positions `x` (m) and
 /// thicknesses `lambda` (m).
@@ -53,7 +60,7 @@ pub fn sheet_footprints(x: [DVec3; 3], lambda: [f64; 3]) -> (f64, Vec<Footprint>
     };
     let widening = mean * (1.0 - nz * nz).max(0.0).sqrt();
     let width = if e_max > 0.0 { 2.0 * proj / e_max } else { 0.0 };
-    if widening <= width {
+    if widening <= EDGE_ON * width {
         return (volume, vec![tri]);
     }
     // Edge-on: a strip along the longest projected edge, moved to the centroid.

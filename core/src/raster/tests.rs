@@ -155,37 +155,40 @@ fn raster_triangle_layer_conserves_volume_and_is_flat() {
 
 #[test]
 fn raster_tilted_layer_has_column_lambda_over_cos() {
-    // A layer tilted 30° about x: the column through it is λ / cos 30°.
-    let mut c = Complex::default();
-    let lambda = 4e-4;
-    layer(&mut c, [0.0, 0.0], [0.01, 0.01], lambda, 1e-3);
-    let th = 30f64.to_radians();
-    for x in &mut c.particles.x {
-        let (y, z) = (x.y, x.z);
-        x.y = y * th.cos() - z * th.sin();
-        x.z = y * th.sin() + z * th.cos();
-    }
-    let g = RasterGrid::covering(-0.001, -0.001, 0.011, 0.011, 60, 60).unwrap();
-    let r = rasterize(&c, None, &g).unwrap();
-    let want = lambda / th.cos();
-    let ymax = 0.01 * th.cos();
-    let mut checked = 0;
-    for row in 0..g.rows {
-        for col in 0..g.cols {
-            let (lo, hi) = g.pixel_rect(col, row);
-            if lo[0] >= 0.0 && hi[0] <= 0.01 && lo[1] >= 0.0 && hi[1] <= ymax {
-                let h = r.height_at(col, row);
-                assert!(
-                    (h - want).abs() <= 1e-9 * want,
-                    "({col}, {row}): {h} vs {want}"
-                );
-                checked += 1;
+    // A layer tilted about x by 30° and by 75° (steep, λ half the spacing, still tiled):
+    // the column through it is λ / cos θ.
+    for deg in [30.0f64, 75.0] {
+        let mut c = Complex::default();
+        let lambda = 5e-4;
+        layer(&mut c, [0.0, 0.0], [0.01, 0.01], lambda, 1e-3);
+        let th = deg.to_radians();
+        for x in &mut c.particles.x {
+            let (y, z) = (x.y, x.z);
+            x.y = y * th.cos() - z * th.sin();
+            x.z = y * th.sin() + z * th.cos();
+        }
+        let g = RasterGrid::covering(-0.001, -0.001, 0.011, 0.011, 120, 120).unwrap();
+        let r = rasterize(&c, None, &g).unwrap();
+        let want = lambda / th.cos();
+        let ymax = 0.01 * th.cos();
+        let mut checked = 0;
+        for row in 0..g.rows {
+            for col in 0..g.cols {
+                let (lo, hi) = g.pixel_rect(col, row);
+                if lo[0] >= 0.0 && hi[0] <= 0.01 && lo[1] >= 0.0 && hi[1] <= ymax {
+                    let h = r.height_at(col, row);
+                    assert!(
+                        (h - want).abs() <= 1e-9 * want,
+                        "{deg}°: ({col}, {row}): {h} vs {want}"
+                    );
+                    checked += 1;
+                }
             }
         }
+        assert!(checked > 500, "{deg}°: {checked} pixels");
+        let v = paint_volume(&c);
+        assert!((r.total_volume() - v).abs() <= 1e-9 * v);
     }
-    assert!(checked > 1000);
-    let v = paint_volume(&c);
-    assert!((r.total_volume() - v).abs() <= 1e-9 * v);
 }
 
 #[test]
