@@ -3,7 +3,7 @@
 //! quantisation, and the folded 3 × N RGB-weight matrix W the renderers use (`rgb = W · R`).
 //! CIELAB is here for tests and reports (perceptual lightness and hue).
 
-use super::spectrum::{Illuminant, Spectrum, BANDS, CIE_X, CIE_Y, CIE_Z};
+use super::spectrum::{BANDS, CIE_X, CIE_Y, CIE_Z, Illuminant, Spectrum};
 
 /// XYZ → linear sRGB, the IEC 61966-2-1 matrix exactly as `docs/rendering.md` §2 gives it.
 pub const XYZ_TO_LINEAR_SRGB: [[f64; 3]; 3] = [
@@ -85,7 +85,13 @@ pub fn chromaticity(xyz: [f64; 3]) -> [f64; 2] {
 /// CIE 1976 L*a*b* of `xyz` relative to the reference white `white` (CIE 015:2018 §8.2.1).
 pub fn xyz_to_lab(xyz: [f64; 3], white: [f64; 3]) -> [f64; 3] {
     const D: f64 = 6.0 / 29.0;
-    let f = |t: f64| if t > D * D * D { t.cbrt() } else { t / (3.0 * D * D) + 4.0 / 29.0 };
+    let f = |t: f64| {
+        if t > D * D * D {
+            t.cbrt()
+        } else {
+            t / (3.0 * D * D) + 4.0 / 29.0
+        }
+    };
     let [fx, fy, fz] = [0, 1, 2].map(|c| f(xyz[c] / white[c]));
     [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
 }
@@ -121,7 +127,10 @@ mod tests {
     fn d65_white_point_and_srgb_white() {
         let w = white_xyz(Illuminant::D65);
         let [x, y] = chromaticity(w);
-        assert!((x - 0.3127).abs() < 2e-3 && (y - 0.3290).abs() < 2e-3, "xy = ({x}, {y})");
+        assert!(
+            (x - 0.3127).abs() < 2e-3 && (y - 0.3290).abs() < 2e-3,
+            "xy = ({x}, {y})"
+        );
         let rgb = reflectance_to_linear_srgb(&[1.0; BANDS], Illuminant::D65);
         for c in rgb {
             assert!((c - 1.0).abs() < 1e-3, "D65 white → {rgb:?}");
@@ -137,7 +146,10 @@ mod tests {
             (Illuminant::E, 1.0 / 3.0, 1.0 / 3.0),
         ] {
             let [x, y] = chromaticity(white_xyz(ill));
-            assert!((x - x0).abs() < 2e-3 && (y - y0).abs() < 2e-3, "{ill}: ({x}, {y})");
+            assert!(
+                (x - x0).abs() < 2e-3 && (y - y0).abs() < 2e-3,
+                "{ill}: ({x}, {y})"
+            );
         }
     }
 

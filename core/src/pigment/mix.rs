@@ -3,7 +3,7 @@
 //! ground (Kubelka 1948) and the Saunderson (1942) surface.
 
 use super::km;
-use super::spectrum::{Spectrum, BANDS};
+use super::spectrum::{BANDS, Spectrum};
 
 /// Two-constant KM mix: `K = Σ c_i K_i`, `S = Σ c_i S_i`. Concentrations are the stroke
 /// format's unnormalised per-particle channels (c = 1 is the pigment as tabulated, so a
@@ -45,7 +45,11 @@ pub struct Surface {
 
 impl Default for Surface {
     fn default() -> Self {
-        Surface { k1: 0.04, k2: 0.6, coverage_height: 5e-6 }
+        Surface {
+            k1: 0.04,
+            k2: 0.6,
+            coverage_height: 5e-6,
+        }
     }
 }
 

@@ -30,7 +30,7 @@ pub use color::rgb_weights;
 pub use error::PigmentError;
 pub use mix::Surface;
 pub use set::PigmentSet;
-pub use spectrum::{Illuminant, Spectrum, BANDS};
+pub use spectrum::{BANDS, Illuminant, Spectrum};
 
 #[cfg(test)]
 mod set_tests;

@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use super::mix;
-use super::spectrum::{wavelength_nm, Spectrum, BANDS};
 use super::PigmentError;
+use super::mix;
+use super::spectrum::{BANDS, Spectrum, wavelength_nm};
 
 /// The shipped table, `assets/pigments/default.csv`.
 pub const DEFAULT_CSV: &str = include_str!("../../../assets/pigments/default.csv");
@@ -40,29 +40,38 @@ enum Col {
 impl PigmentSet {
     /// The shipped set (16 artist pigments and `canvas_ground`), parsed from the embedded CSV.
     pub fn default_set() -> PigmentSet {
-        // The embedded table is ours and tested (`default_set_parses`); not user input.
-        Self::parse_csv(DEFAULT_CSV, "assets/pigments/default.csv")
-            .expect("the embedded assets/pigments/default.csv is valid")
+        static DEFAULT: std::sync::OnceLock<PigmentSet> = std::sync::OnceLock::new();
+        DEFAULT
+            .get_or_init(|| {
+                // The embedded table is ours and tested (`default_set_parses_with_required_names`);
+                // it is not user input.
+                Self::parse_csv(DEFAULT_CSV, "assets/pigments/default.csv")
+                    .expect("the embedded assets/pigments/default.csv is valid")
+            })
+            .clone()
     }
 
     /// Read a pigment table from a CSV file (format: `assets/pigments/README.md`).
     pub fn load_csv(path: impl AsRef<Path>) -> Result<PigmentSet, PigmentError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| PigmentError::Io { file: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| PigmentError::Io {
+            file: path.to_path_buf(),
+            source,
+        })?;
         Self::parse_csv(&text, &path.display().to_string())
     }
 
     /// Parse a pigment table; `file_name` is only used in error messages. Without a
     /// `<name>.R` column the ground is the shipped `canvas_ground`.
     pub fn parse_csv(text: &str, file_name: &str) -> Result<PigmentSet, PigmentError> {
-        let cell_err = |line: usize, column: usize, field: &str, what: String| PigmentError::Table {
-            file: file_name.to_string(),
-            line,
-            column,
-            field: field.to_string(),
-            what,
-        };
+        let cell_err =
+            |line: usize, column: usize, field: &str, what: String| PigmentError::Table {
+                file: file_name.to_string(),
+                line,
+                column,
+                field: field.to_string(),
+                what,
+            };
         let mut lines = text
             .lines()
             .enumerate()
@@ -74,7 +83,12 @@ impl PigmentSet {
         })?;
         let header: Vec<&str> = header.split(',').map(str::trim).collect();
         if header[0] != "wavelength_nm" {
-            return Err(cell_err(header_line, 1, header[0], "the first column must be `wavelength_nm`".into()));
+            return Err(cell_err(
+                header_line,
+                1,
+                header[0],
+                "the first column must be `wavelength_nm`".into(),
+            ));
         }
         let mut names: Vec<String> = Vec::new();
         let mut cols: Vec<Col> = Vec::new();
@@ -83,10 +97,20 @@ impl PigmentSet {
         for (j, h) in header.iter().enumerate().skip(1) {
             let column = j + 1;
             let (name, kind) = h.rsplit_once('.').ok_or_else(|| {
-                cell_err(header_line, column, h, "expected `<name>.K`, `<name>.S` or `<name>.R`".into())
+                cell_err(
+                    header_line,
+                    column,
+                    h,
+                    "expected `<name>.K`, `<name>.S` or `<name>.R`".into(),
+                )
             })?;
             if name.is_empty() || name.contains(char::is_whitespace) {
-                return Err(cell_err(header_line, column, h, "pigment name must be non-empty, without spaces".into()));
+                return Err(cell_err(
+                    header_line,
+                    column,
+                    h,
+                    "pigment name must be non-empty, without spaces".into(),
+                ));
             }
             let dup = || cell_err(header_line, column, h, format!("duplicate name `{name}`"));
             let idx = names.iter().position(|n| n == name);
@@ -96,7 +120,12 @@ impl PigmentSet {
                         return Err(dup());
                     }
                     if let Some(g) = &ground_name {
-                        return Err(cell_err(header_line, column, h, format!("a second ground column; `{g}.R` is the ground")));
+                        return Err(cell_err(
+                            header_line,
+                            column,
+                            h,
+                            format!("a second ground column; `{g}.R` is the ground"),
+                        ));
                     }
                     ground_name = Some(name.to_string());
                     Col::Ground
@@ -110,7 +139,11 @@ impl PigmentSet {
                         has.push((false, false));
                         names.len() - 1
                     });
-                    let flag = if kind == "K" { &mut has[i].0 } else { &mut has[i].1 };
+                    let flag = if kind == "K" {
+                        &mut has[i].0
+                    } else {
+                        &mut has[i].1
+                    };
                     if *flag {
                         return Err(dup());
                     }
@@ -118,19 +151,30 @@ impl PigmentSet {
                     if kind == "K" { Col::K(i) } else { Col::S(i) }
                 }
                 _ => {
-                    return Err(cell_err(header_line, column, h, format!("unknown quantity `.{kind}`: use .K, .S or .R")))
+                    return Err(cell_err(
+                        header_line,
+                        column,
+                        h,
+                        format!("unknown quantity `.{kind}`: use .K, .S or .R"),
+                    ));
                 }
             };
             cols.push(col);
         }
         if names.is_empty() {
-            return Err(PigmentError::Shape { file: file_name.into(), what: "no pigment columns (`<name>.K`, `<name>.S`)".into() });
+            return Err(PigmentError::Shape {
+                file: file_name.into(),
+                what: "no pigment columns (`<name>.K`, `<name>.S`)".into(),
+            });
         }
         if let Some(i) = has.iter().position(|&(k, s)| !(k && s)) {
             let missing = if has[i].0 { "S" } else { "K" };
             return Err(PigmentError::Shape {
                 file: file_name.into(),
-                what: format!("pigment `{}` has no `{}.{missing}` column", names[i], names[i]),
+                what: format!(
+                    "pigment `{}` has no `{}.{missing}` column",
+                    names[i], names[i]
+                ),
             });
         }
         let mut k = vec![[0.0; BANDS]; names.len()];
@@ -140,17 +184,36 @@ impl PigmentSet {
         for (line, row) in lines {
             let fields: Vec<&str> = row.split(',').map(str::trim).collect();
             if fields.len() != header.len() {
-                return Err(cell_err(line, 0, row, format!("expected {} fields (as the header), found {}", header.len(), fields.len())));
+                return Err(cell_err(
+                    line,
+                    0,
+                    row,
+                    format!(
+                        "expected {} fields (as the header), found {}",
+                        header.len(),
+                        fields.len()
+                    ),
+                ));
             }
             if band == BANDS {
-                return Err(cell_err(line, 1, fields[0], format!("more than {BANDS} bands: the table ends at 730 nm")));
+                return Err(cell_err(
+                    line,
+                    1,
+                    fields[0],
+                    format!("more than {BANDS} bands: the table ends at 730 nm"),
+                ));
             }
             let want = wavelength_nm(band);
             let nm = parse_number(fields[0]).map_err(|w| cell_err(line, 1, "wavelength_nm", w))?;
             if nm != want {
-                return Err(cell_err(line, 1, "wavelength_nm", format!(
-                    "missing wavelength {want} nm (found {nm}): rows must be 380, 390, ..., 730 nm in order"
-                )));
+                return Err(cell_err(
+                    line,
+                    1,
+                    "wavelength_nm",
+                    format!(
+                        "missing wavelength {want} nm (found {nm}): rows must be 380, 390, ..., 730 nm in order"
+                    ),
+                ));
             }
             for (j, col) in cols.iter().enumerate() {
                 let column = j + 2;
@@ -158,12 +221,15 @@ impl PigmentSet {
                 let v = parse_number(fields[j + 1]).map_err(what)?;
                 match *col {
                     Col::K(_) | Col::S(_) if v < 0.0 => {
-                        return Err(what(format!("negative {} ({v}); K and S are ≥ 0 (1/m)", if matches!(col, Col::K(_)) { "K" } else { "S" })))
+                        return Err(what(format!(
+                            "negative {} ({v}); K and S are ≥ 0 (1/m)",
+                            if matches!(col, Col::K(_)) { "K" } else { "S" }
+                        )));
                     }
                     Col::K(i) => k[i][band] = v,
                     Col::S(i) => s[i][band] = v,
                     Col::Ground if !(0.0..=1.0).contains(&v) => {
-                        return Err(what(format!("ground reflectance {v} outside [0, 1]")))
+                        return Err(what(format!("ground reflectance {v} outside [0, 1]")));
                     }
                     Col::Ground => ground[band] = v,
                 }
@@ -173,7 +239,10 @@ impl PigmentSet {
         if band < BANDS {
             return Err(PigmentError::Shape {
                 file: file_name.into(),
-                what: format!("missing wavelength {} nm: found {band} of the {BANDS} bands 380..730 nm", wavelength_nm(band)),
+                what: format!(
+                    "missing wavelength {} nm: found {band} of the {BANDS} bands 380..730 nm",
+                    wavelength_nm(band)
+                ),
             });
         }
         let (ground, ground_name) = match ground_name {
@@ -183,7 +252,13 @@ impl PigmentSet {
                 (d.ground, d.ground_name)
             }
         };
-        Ok(PigmentSet { names, k, s, ground, ground_name })
+        Ok(PigmentSet {
+            names,
+            k,
+            s,
+            ground,
+            ground_name,
+        })
     }
 
     /// The table as CSV in the format [`PigmentSet::parse_csv`] reads; numbers are written in
@@ -222,7 +297,10 @@ impl PigmentSet {
     /// Index of a pigment name, or an error naming it and listing the known pigments.
     pub fn require(&self, name: &str) -> Result<usize, PigmentError> {
         self.index(name)
-            .ok_or_else(|| PigmentError::UnknownPigment { name: name.to_string(), known: self.names.join(", ") })
+            .ok_or_else(|| PigmentError::UnknownPigment {
+                name: name.to_string(),
+                known: self.names.join(", "),
+            })
     }
 
     /// The pigments `names`, in that order (a stroke file's channel list), on the same ground.
@@ -239,7 +317,9 @@ impl PigmentSet {
             let name = name.as_ref();
             let i = self.require(name)?;
             if out.index(name).is_some() {
-                return Err(PigmentError::DuplicatePigment { name: name.to_string() });
+                return Err(PigmentError::DuplicatePigment {
+                    name: name.to_string(),
+                });
             }
             out.names.push(name.to_string());
             out.k.push(self.k[i]);
@@ -277,7 +357,9 @@ impl PigmentSet {
 
 /// A finite number, or a message saying what the text is instead.
 fn parse_number(text: &str) -> Result<f64, String> {
-    let v: f64 = text.parse().map_err(|_| format!("not a number: `{text}`"))?;
+    let v: f64 = text
+        .parse()
+        .map_err(|_| format!("not a number: `{text}`"))?;
     if v.is_nan() {
         return Err("NaN is not a value".into());
     }

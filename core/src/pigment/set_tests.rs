@@ -1,10 +1,10 @@
 //! CSV loader tests: round trips and one test per kind of bad table, each checking that the
 //! message names the file, the line and what is wrong.
 
-use super::km;
-use super::set::{PigmentSet, DEFAULT_GROUND};
-use super::spectrum::BANDS;
 use super::PigmentError;
+use super::km;
+use super::set::{DEFAULT_GROUND, PigmentSet};
+use super::spectrum::BANDS;
 
 fn table(header: &str, cell: impl Fn(usize) -> String) -> String {
     let mut t = format!("# comment\n{header}\n");
@@ -15,7 +15,9 @@ fn table(header: &str, cell: impl Fn(usize) -> String) -> String {
 }
 
 fn err(text: &str) -> String {
-    PigmentSet::parse_csv(text, "user.csv").unwrap_err().to_string()
+    PigmentSet::parse_csv(text, "user.csv")
+        .unwrap_err()
+        .to_string()
 }
 
 #[test]
@@ -23,10 +25,22 @@ fn default_set_parses_with_required_names() {
     let set = PigmentSet::default_set();
     assert!(set.len() >= 12);
     for n in [
-        "titanium_white", "zinc_white", "cadmium_yellow", "hansa_yellow", "cadmium_red",
-        "quinacridone_magenta", "alizarin_crimson", "ultramarine", "phthalo_blue",
-        "cerulean_blue", "phthalo_green", "viridian", "yellow_ochre", "burnt_sienna",
-        "burnt_umber", "ivory_black",
+        "titanium_white",
+        "zinc_white",
+        "cadmium_yellow",
+        "hansa_yellow",
+        "cadmium_red",
+        "quinacridone_magenta",
+        "alizarin_crimson",
+        "ultramarine",
+        "phthalo_blue",
+        "cerulean_blue",
+        "phthalo_green",
+        "viridian",
+        "yellow_ochre",
+        "burnt_sienna",
+        "burnt_umber",
+        "ivory_black",
     ] {
         assert!(set.index(n).is_some(), "{n} missing");
     }
@@ -57,7 +71,10 @@ fn csv_round_trip_is_bit_identical() {
     let (k, s) = set.mix(&c);
     for (b, r) in set.masstone(&c).iter().enumerate() {
         let ks = k[b] / s[b];
-        assert!((km::k_over_s(*r) - ks).abs() <= 1e-9 * ks.max(1.0), "band {b}");
+        assert!(
+            (km::k_over_s(*r) - ks).abs() <= 1e-9 * ks.max(1.0),
+            "band {b}"
+        );
     }
 }
 
@@ -76,40 +93,73 @@ fn subset_orders_channels_and_rejects_unknown_names() {
     let sub = set.subset(&["ultramarine", "titanium_white"]).unwrap();
     assert_eq!(sub.names, ["ultramarine", "titanium_white"]);
     assert_eq!(sub.k[0], set.k[set.index("ultramarine").unwrap()]);
-    let e = set.subset(&["titanium_white", "unobtainium"]).unwrap_err().to_string();
-    assert!(e.contains("unobtainium") && e.contains("titanium_white, "), "{e}");
+    let e = set
+        .subset(&["titanium_white", "unobtainium"])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("unobtainium") && e.contains("titanium_white, "),
+        "{e}"
+    );
     let e = set.subset(&["ultramarine", "ultramarine"]).unwrap_err();
     assert!(matches!(e, PigmentError::DuplicatePigment { .. }));
 }
 
 #[test]
 fn bad_number_names_file_line_and_column() {
-    let t = table("wavelength_nm,a.K,a.S", |b| if b == 2 { "12x,1".into() } else { "1,1".into() });
+    let t = table("wavelength_nm,a.K,a.S", |b| {
+        if b == 2 { "12x,1".into() } else { "1,1".into() }
+    });
     let e = err(&t);
     // Line 1 is the comment, 2 the header, band 2 is line 5.
-    assert!(e.starts_with("user.csv:5: column 2 (a.K)") && e.contains("not a number: `12x`"), "{e}");
+    assert!(
+        e.starts_with("user.csv:5: column 2 (a.K)") && e.contains("not a number: `12x`"),
+        "{e}"
+    );
 }
 
 #[test]
 fn nan_and_infinity_are_rejected() {
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| if b == 0 { "1,NaN".into() } else { "1,1".into() }));
-    assert!(e.contains("user.csv:3: column 3 (a.S)") && e.contains("NaN"), "{e}");
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| if b == 1 { "inf,1".into() } else { "1,1".into() }));
-    assert!(e.contains("user.csv:4: column 2") && e.contains("infinite"), "{e}");
+    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
+        if b == 0 { "1,NaN".into() } else { "1,1".into() }
+    }));
+    assert!(
+        e.contains("user.csv:3: column 3 (a.S)") && e.contains("NaN"),
+        "{e}"
+    );
+    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
+        if b == 1 { "inf,1".into() } else { "1,1".into() }
+    }));
+    assert!(
+        e.contains("user.csv:4: column 2") && e.contains("infinite"),
+        "{e}"
+    );
 }
 
 #[test]
 fn negative_k_or_s_is_rejected() {
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| if b == 4 { "-3,1".into() } else { "1,1".into() }));
-    assert!(e.contains("user.csv:7: column 2 (a.K)") && e.contains("negative K"), "{e}");
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| if b == 4 { "3,-1".into() } else { "1,1".into() }));
+    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
+        if b == 4 { "-3,1".into() } else { "1,1".into() }
+    }));
+    assert!(
+        e.contains("user.csv:7: column 2 (a.K)") && e.contains("negative K"),
+        "{e}"
+    );
+    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
+        if b == 4 { "3,-1".into() } else { "1,1".into() }
+    }));
     assert!(e.contains("negative S"), "{e}");
 }
 
 #[test]
 fn wrong_field_count_is_rejected() {
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| if b == 0 { "1".into() } else { "1,1".into() }));
-    assert!(e.contains("user.csv:3:") && e.contains("expected 3 fields") && e.contains("found 2"), "{e}");
+    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
+        if b == 0 { "1".into() } else { "1,1".into() }
+    }));
+    assert!(
+        e.contains("user.csv:3:") && e.contains("expected 3 fields") && e.contains("found 2"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -118,40 +168,72 @@ fn missing_and_extra_wavelengths_are_rejected() {
     let mut t = table("wavelength_nm,a.K,a.S", |_| "1,1".into());
     t = t.replace("400,1,1\n", "");
     let e = err(&t);
-    assert!(e.contains("user.csv:5:") && e.contains("missing wavelength 400 nm"), "{e}");
+    assert!(
+        e.contains("user.csv:5:") && e.contains("missing wavelength 400 nm"),
+        "{e}"
+    );
     // Truncated: too few bands.
-    let short: String = table("wavelength_nm,a.K,a.S", |_| "1,1".into()).lines().take(20).map(|l| format!("{l}\n")).collect();
+    let short: String = table("wavelength_nm,a.K,a.S", |_| "1,1".into())
+        .lines()
+        .take(20)
+        .map(|l| format!("{l}\n"))
+        .collect();
     let e = err(&short);
-    assert!(e.contains("user.csv") && e.contains("missing wavelength 560 nm") && e.contains("18 of the 36"), "{e}");
+    assert!(
+        e.contains("user.csv")
+            && e.contains("missing wavelength 560 nm")
+            && e.contains("18 of the 36"),
+        "{e}"
+    );
     // An extra band after 730 nm.
     let e = err(&(table("wavelength_nm,a.K,a.S", |_| "1,1".into()) + "740,1,1\n"));
-    assert!(e.contains("user.csv:39:") && e.contains("more than 36 bands"), "{e}");
+    assert!(
+        e.contains("user.csv:39:") && e.contains("more than 36 bands"),
+        "{e}"
+    );
 }
 
 #[test]
 fn bad_headers_are_rejected() {
     let cells = |_| "1,1,1".to_string();
     let e = err(&table("wavelength_nm,a.K,a.S,a.K", |_| "1,1,1".into()));
-    assert!(e.contains("user.csv:2: column 4 (a.K)") && e.contains("duplicate name `a`"), "{e}");
+    assert!(
+        e.contains("user.csv:2: column 4 (a.K)") && e.contains("duplicate name `a`"),
+        "{e}"
+    );
     let e = err(&table("lambda,a.K,a.S", |_| "1,1".into()));
-    assert!(e.contains("user.csv:2: column 1") && e.contains("wavelength_nm"), "{e}");
+    assert!(
+        e.contains("user.csv:2: column 1") && e.contains("wavelength_nm"),
+        "{e}"
+    );
     let e = err(&table("wavelength_nm,a.K,b.S", |_| "1,1".into()));
     assert!(e.contains("`a` has no `a.S`"), "{e}");
     let e = err(&table("wavelength_nm,a.K,a.S,a.Q", cells));
-    assert!(e.contains("column 4 (a.Q)") && e.contains("unknown quantity"), "{e}");
+    assert!(
+        e.contains("column 4 (a.Q)") && e.contains("unknown quantity"),
+        "{e}"
+    );
     let e = err(&table("wavelength_nm,a.K,a.S,g.R", |_| "1,1,1.5".into()));
-    assert!(e.contains("column 4 (g.R)") && e.contains("outside [0, 1]"), "{e}");
+    assert!(
+        e.contains("column 4 (g.R)") && e.contains("outside [0, 1]"),
+        "{e}"
+    );
     assert!(err("# only comments\n").contains("user.csv: empty table"));
 }
 
 #[test]
 fn load_csv_names_a_missing_file() {
-    let e = PigmentSet::load_csv("/nonexistent/pigments.csv").unwrap_err().to_string();
+    let e = PigmentSet::load_csv("/nonexistent/pigments.csv")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("/nonexistent/pigments.csv"), "{e}");
     let dir = std::env::temp_dir().join(format!("furrow-pigment-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("mine.csv");
     std::fs::write(&path, PigmentSet::default_set().to_csv()).unwrap();
-    assert_eq!(PigmentSet::load_csv(&path).unwrap(), PigmentSet::default_set());
+    assert_eq!(
+        PigmentSet::load_csv(&path).unwrap(),
+        PigmentSet::default_set()
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

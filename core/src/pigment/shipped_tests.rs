@@ -4,7 +4,7 @@
 
 use super::color::{self, chroma, hue_deg, reflectance_to_lab, srgb_encode};
 use super::set::PigmentSet;
-use super::spectrum::{Illuminant, Spectrum, BANDS};
+use super::spectrum::{BANDS, Illuminant, Spectrum};
 
 const D65: Illuminant = Illuminant::D65;
 
@@ -55,8 +55,14 @@ fn blue_and_yellow_make_green() {
         let r = masstone(&s, &[(blue, 1.0), ("cadmium_yellow", 1.0)]);
         let h = hue_deg(reflectance_to_lab(&r, D65));
         let rgb = srgb(&r);
-        assert!((100.0..180.0).contains(&h), "{blue} + cadmium_yellow: h = {h}");
-        assert!(rgb[1] > rgb[0] && rgb[1] > rgb[2], "{blue} + cadmium_yellow: {rgb:?}");
+        assert!(
+            (100.0..180.0).contains(&h),
+            "{blue} + cadmium_yellow: h = {h}"
+        );
+        assert!(
+            rgb[1] > rgb[0] && rgb[1] > rgb[2],
+            "{blue} + cadmium_yellow: {rgb:?}"
+        );
     }
 }
 
@@ -67,9 +73,17 @@ fn red_and_white_make_pink() {
     let pink = masstone(&s, &[("cadmium_red", 1.0), ("titanium_white", 5.0)]);
     let rgb = srgb(&pink);
     assert!(rgb[0] > rgb[1] && rgb[0] > rgb[2], "{rgb:?}");
-    let (lr, lp) = (reflectance_to_lab(&red, D65), reflectance_to_lab(&pink, D65));
+    let (lr, lp) = (
+        reflectance_to_lab(&red, D65),
+        reflectance_to_lab(&pink, D65),
+    );
     assert!(lp[0] > lr[0] + 10.0, "pink L* {} vs red {}", lp[0], lr[0]);
-    assert!(hue_gap(hue_deg(lp), hue_deg(lr)) < 30.0, "hues {} vs {}", hue_deg(lp), hue_deg(lr));
+    assert!(
+        hue_gap(hue_deg(lp), hue_deg(lr)) < 30.0,
+        "hues {} vs {}",
+        hue_deg(lp),
+        hue_deg(lr)
+    );
 }
 
 #[test]
@@ -79,7 +93,9 @@ fn tint_ladders_rise_in_lightness() {
     for name in s.names.iter().filter(|n| !WHITES.contains(&n.as_str())) {
         let ls: Vec<f64> = steps
             .iter()
-            .map(|w| reflectance_to_lab(&masstone(&s, &[(name, 1.0), ("titanium_white", *w)]), D65)[0])
+            .map(|w| {
+                reflectance_to_lab(&masstone(&s, &[(name, 1.0), ("titanium_white", *w)]), D65)[0]
+            })
             .collect();
         for p in ls.windows(2) {
             assert!(p[1] > p[0], "{name}: L* ladder {ls:?}");
@@ -104,7 +120,10 @@ fn finite_layer_goes_from_ground_to_masstone_monotonically() {
             let r = s.layer(&c, h);
             for b in 0..BANDS {
                 let dir = (inf[b] - s.ground[b]).signum();
-                assert!((r[b] - prev[b]) * dir >= -1e-12, "{name} band {b} at h = {h}");
+                assert!(
+                    (r[b] - prev[b]) * dir >= -1e-12,
+                    "{name} band {b} at h = {h}"
+                );
                 let (lo, hi) = (inf[b].min(s.ground[b]), inf[b].max(s.ground[b]));
                 assert!(r[b] >= lo - 1e-12 && r[b] <= hi + 1e-12, "{name} band {b}");
             }
@@ -119,8 +138,18 @@ fn a_glaze_is_lighter_and_less_saturated_than_masstone() {
     let c = s.concentrations(&[("ultramarine", 1.0)]).unwrap();
     let mass = reflectance_to_lab(&s.masstone(&c), D65);
     let glaze = reflectance_to_lab(&s.layer(&c, 5e-6), D65);
-    assert!(glaze[0] > mass[0] + 5.0, "L* glaze {} masstone {}", glaze[0], mass[0]);
-    assert!(chroma(glaze) < chroma(mass), "C* glaze {} masstone {}", chroma(glaze), chroma(mass));
+    assert!(
+        glaze[0] > mass[0] + 5.0,
+        "L* glaze {} masstone {}",
+        glaze[0],
+        mass[0]
+    );
+    assert!(
+        chroma(glaze) < chroma(mass),
+        "C* glaze {} masstone {}",
+        chroma(glaze),
+        chroma(mass)
+    );
     // Still blue.
     assert!(hue_gap(hue_deg(glaze), hue_deg(mass)) < 40.0);
 }
@@ -160,7 +189,11 @@ fn illuminant_a_warms_white_without_adaptation() {
 fn shipped_set_report() {
     let s = set();
     let hex = |r: &Spectrum| {
-        color::reflectance_to_linear_srgb(r, D65).map(color::quantize_8).iter().map(|c| format!("{c:02x}")).collect::<String>()
+        color::reflectance_to_linear_srgb(r, D65)
+            .map(color::quantize_8)
+            .iter()
+            .map(|c| format!("{c:02x}"))
+            .collect::<String>()
     };
     for name in &s.names {
         let m = masstone(&s, &[(name, 1.0)]);
@@ -168,7 +201,14 @@ fn shipped_set_report() {
         let (lm, lt) = (reflectance_to_lab(&m, D65), reflectance_to_lab(&t, D65));
         println!(
             "| {name} | #{} | {:.1} | {:.1} | {:.0} | #{} | {:.1} | {:.1} | {:.0} |",
-            hex(&m), lm[0], chroma(lm), hue_deg(lm), hex(&t), lt[0], chroma(lt), hue_deg(lt)
+            hex(&m),
+            lm[0],
+            chroma(lm),
+            hue_deg(lm),
+            hex(&t),
+            lt[0],
+            chroma(lt),
+            hue_deg(lt)
         );
     }
 }

@@ -112,7 +112,12 @@ pub enum Illuminant {
 
 impl Illuminant {
     /// Every illuminant, in the order of [`Illuminant::NAMES`].
-    pub const ALL: [Illuminant; 4] = [Illuminant::D65, Illuminant::D50, Illuminant::A, Illuminant::E];
+    pub const ALL: [Illuminant; 4] = [
+        Illuminant::D65,
+        Illuminant::D50,
+        Illuminant::A,
+        Illuminant::E,
+    ];
     /// The names [`Illuminant::from_name`] accepts.
     pub const NAMES: [&'static str; 4] = ["d65", "d50", "a", "e"];
 
@@ -124,7 +129,9 @@ impl Illuminant {
             .iter()
             .position(|n| *n == lower)
             .map(|i| Self::ALL[i])
-            .ok_or_else(|| PigmentError::UnknownIlluminant { name: name.to_string() })
+            .ok_or_else(|| PigmentError::UnknownIlluminant {
+                name: name.to_string(),
+            })
     }
 
     /// The lower-case name, as accepted by [`Illuminant::from_name`].
@@ -169,9 +176,17 @@ mod tests {
     #[test]
     fn illuminant_a_matches_cie_table() {
         // CIE 015 Table T.1 values of S_A, to the table's 6 significant digits.
-        for (nm, want) in [(380.0, 9.7951), (450.0, 33.0859), (560.0, 100.0), (730.0, 216.12)] {
+        for (nm, want) in [
+            (380.0, 9.7951),
+            (450.0, 33.0859),
+            (560.0, 100.0),
+            (730.0, 216.12),
+        ] {
             let got = planck_a(nm);
-            assert!((got - want).abs() / want < 5e-6, "A({nm}) = {got}, CIE {want}");
+            assert!(
+                (got - want).abs() / want < 5e-6,
+                "A({nm}) = {got}, CIE {want}"
+            );
         }
     }
 
@@ -182,7 +197,10 @@ mod tests {
         }
         assert_eq!(Illuminant::from_name("D65").unwrap(), Illuminant::D65);
         let msg = Illuminant::from_name("f2").unwrap_err().to_string();
-        assert!(msg.contains("f2") && msg.contains("d65, d50, a, e"), "{msg}");
+        assert!(
+            msg.contains("f2") && msg.contains("d65, d50, a, e"),
+            "{msg}"
+        );
     }
 
     #[test]
