@@ -105,60 +105,61 @@ fn subset_orders_channels_and_rejects_unknown_names() {
     assert!(matches!(e, PigmentError::DuplicatePigment { .. }));
 }
 
+/// The error for a one-pigment table (`a.K,a.S` all `1,1`) whose band `band` reads `cells`.
+fn bad_cell(band: usize, cells: &str) -> String {
+    err(&table("wavelength_nm,a.K,a.S", |b| {
+        if b == band {
+            cells.into()
+        } else {
+            "1,1".into()
+        }
+    }))
+}
+
+/// Assert that `message` contains every one of `parts`.
+fn assert_says(message: &str, parts: &[&str]) {
+    for p in parts {
+        assert!(message.contains(p), "`{message}` lacks `{p}`");
+    }
+}
+
 #[test]
 fn bad_number_names_file_line_and_column() {
-    let t = table("wavelength_nm,a.K,a.S", |b| {
-        if b == 2 { "12x,1".into() } else { "1,1".into() }
-    });
-    let e = err(&t);
     // Line 1 is the comment, 2 the header, band 2 is line 5.
-    assert!(
-        e.starts_with("user.csv:5: column 2 (a.K)") && e.contains("not a number: `12x`"),
-        "{e}"
-    );
+    let e = bad_cell(2, "12x,1");
+    assert!(e.starts_with("user.csv:5: column 2 (a.K)"), "{e}");
+    assert_says(&e, &["not a number: `12x`"]);
 }
 
 #[test]
 fn nan_and_infinity_are_rejected() {
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
-        if b == 0 { "1,NaN".into() } else { "1,1".into() }
-    }));
-    assert!(
-        e.contains("user.csv:3: column 3 (a.S)") && e.contains("NaN"),
-        "{e}"
+    assert_says(
+        &bad_cell(0, "1,NaN"),
+        &["user.csv:3: column 3 (a.S)", "NaN"],
     );
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
-        if b == 1 { "inf,1".into() } else { "1,1".into() }
-    }));
-    assert!(
-        e.contains("user.csv:4: column 2") && e.contains("infinite"),
-        "{e}"
+    assert_says(
+        &bad_cell(1, "inf,1"),
+        &["user.csv:4: column 2 (a.K)", "infinite"],
     );
 }
 
 #[test]
 fn negative_k_or_s_is_rejected() {
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
-        if b == 4 { "-3,1".into() } else { "1,1".into() }
-    }));
-    assert!(
-        e.contains("user.csv:7: column 2 (a.K)") && e.contains("negative K"),
-        "{e}"
+    assert_says(
+        &bad_cell(4, "-3,1"),
+        &["user.csv:7: column 2 (a.K)", "negative K"],
     );
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
-        if b == 4 { "3,-1".into() } else { "1,1".into() }
-    }));
-    assert!(e.contains("negative S"), "{e}");
+    assert_says(
+        &bad_cell(4, "3,-1"),
+        &["user.csv:7: column 3 (a.S)", "negative S"],
+    );
 }
 
 #[test]
 fn wrong_field_count_is_rejected() {
-    let e = err(&table("wavelength_nm,a.K,a.S", |b| {
-        if b == 0 { "1".into() } else { "1,1".into() }
-    }));
-    assert!(
-        e.contains("user.csv:3:") && e.contains("expected 3 fields") && e.contains("found 2"),
-        "{e}"
+    assert_says(
+        &bad_cell(0, "1"),
+        &["user.csv:3:", "expected 3 fields", "found 2"],
     );
 }
 

@@ -1,11 +1,11 @@
 //! The spectral grid, the CIE 1931 2° observer and the illuminants (`docs/rendering.md` §2).
 //!
 //! Provenance of the tables (public factual data, reproduced at the 10 nm grid):
-//! - Colour-matching functions x̄, ȳ, z̄: CIE 1931 standard colorimetric observer, CIE
-//!   015:2018 *Colorimetry* / ISO/CIE 11664-1 (CIE S 014-1), Table T.4 values at 5 nm taken
-//!   every 10 nm (identical to the 1 nm table of cvrl.org at those wavelengths).
-//! - D65: CIE standard illuminant D65, ISO/CIE 11664-2 (CIE S 014-2), CIE 015:2018 Table T.1.
-//! - D50: CIE illuminant D50, CIE 015:2004/2018 Table T.1 (three decimals).
+//! - Colour-matching functions x̄, ȳ, z̄: CIE 1931 standard colorimetric observer as
+//!   tabulated in CIE 015:2018 *Colorimetry* and ISO/CIE 11664-1 (CIE S 014-1), the 5 nm
+//!   table taken every 10 nm (the same values as CIE's 1 nm table at those wavelengths).
+//! - D65: CIE standard illuminant D65, ISO/CIE 11664-2 (CIE S 014-2) / CIE 015:2018 tables.
+//! - D50: CIE illuminant D50 as tabulated in CIE 015:2004 (three decimals).
 //! - A: computed from Planck's law exactly as CIE 015:2018 eq. (3.1) defines it, see
 //!   [`planck_a`].
 //! - E: equal energy, 100 everywhere.
