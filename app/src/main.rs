@@ -2,12 +2,16 @@
 //!
 //! - `furrow simulate [SCENE] --out DIR`: run a scene file (or the embedded demo) and write
 //!   VTK frames and `stats.jsonl`.
-//! - `furrow replay [STROKES] --out DIR [--stats FILE]`: replay a stroke file (or the
-//!   embedded demo) headlessly: paint and fiber VTK frames, parents and `stats.jsonl`.
+//! - `furrow replay [STROKES] [-o canvas.png] [--width W --height H | --scale S]
+//!   [--renderer auto|cpu|gpu] [--illuminant NAME] [--frames DIR --every N] [--stats FILE]
+//!   [--out DIR]`: replay a stroke file (or the embedded demo) headlessly into a
+//!   pigment-shaded canvas image, PNG frames, and/or paint and fiber VTK frames, parents and
+//!   `stats.jsonl`.
 //! - `furrow verify [--quick] [--json] [--case NAME]`: the closed-form verification cases.
 //! - `furrow bench [--json]`: work–precision tables, solver and stage timings.
 
 mod bench;
+mod render;
 mod replay;
 mod simulate;
 mod verify;
@@ -45,12 +49,49 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
-    /// Replay a stroke file (JSON) headlessly and write VTK frames of the paint and the brush
-    /// fibers and stats.jsonl; with no STROKES, replay the embedded demo.
+    /// Replay a stroke file (JSON) headlessly into a pigment-shaded canvas image (and/or
+    /// PNG frames, VTK frames and stats.jsonl); with no STROKES, replay the embedded demo.
+    /// With no output named, writes canvas.png.
     Replay {
         /// Stroke file; omitted = the embedded demo (assets/strokes/demo.json).
         strokes: Option<PathBuf>,
-        /// Output directory (created if missing); default furrow-out unless --stats is given.
+        /// The final canvas image (PNG).
+        #[arg(short = 'o', long = "output")]
+        image: Option<PathBuf>,
+        /// Image width in pixels (alone: the height follows the canvas aspect).
+        #[arg(long)]
+        width: Option<usize>,
+        /// Image height in pixels (alone: the width follows the canvas aspect).
+        #[arg(long)]
+        height: Option<usize>,
+        /// Pixels per millimetre of canvas (default 16).
+        #[arg(long)]
+        scale: Option<f64>,
+        /// Which renderer shades the images.
+        #[arg(long, value_enum, default_value = "auto")]
+        renderer: render::RendererChoice,
+        /// Illuminant of the pigment shading: d65, d50, a or e.
+        #[arg(long, default_value = "d65")]
+        illuminant: String,
+        /// Write PNG frames into this directory (created if missing).
+        #[arg(long)]
+        frames: Option<PathBuf>,
+        /// With --frames: every N-th output frame (the file's frame_interval).
+        #[arg(long, default_value_t = 1)]
+        every: usize,
+        /// 16-bit PNGs.
+        #[arg(long)]
+        png16: bool,
+        /// Pigment table (CSV, see assets/pigments/README.md) instead of the shipped set.
+        #[arg(long)]
+        pigments: Option<PathBuf>,
+        /// Wetness of the paint surface, 0 (dry, matte) to 1 (wet, glossy; default).
+        #[arg(long)]
+        wetness: Option<f64>,
+        /// Canvas weave amplitude (m); 0 = smooth (default).
+        #[arg(long)]
+        weave: Option<f64>,
+        /// VTK frames, fibers, parents and stats.jsonl into this directory.
         #[arg(long)]
         out: Option<PathBuf>,
         /// Write the final statistics alone (one JSON object) to this file.
@@ -62,7 +103,7 @@ enum Command {
         /// Stop at this simulated time (s) instead of the end of the file.
         #[arg(long)]
         duration: Option<f64>,
-        /// Do not write VTK frames (statistics only).
+        /// With --out: statistics only, no VTK frames.
         #[arg(long)]
         no_frames: bool,
         /// Print nothing but errors.
@@ -107,6 +148,18 @@ fn main() -> ExitCode {
         } => simulate::run(scene.as_deref(), &out, duration, !no_frames, quiet),
         Command::Replay {
             strokes,
+            image,
+            width,
+            height,
+            scale,
+            renderer,
+            illuminant,
+            frames,
+            every,
+            png16,
+            pigments,
+            wetness,
+            weave,
             out,
             stats,
             spacing,
@@ -114,9 +167,9 @@ fn main() -> ExitCode {
             no_frames,
             quiet,
         } => {
-            let out = match (&out, &stats) {
-                (None, None) => Some(PathBuf::from("furrow-out")),
-                _ => out,
+            let image = match (&image, &frames, &out, &stats) {
+                (None, None, None, None) => Some(PathBuf::from("canvas.png")),
+                _ => image,
             };
             replay::run(replay::ReplayArgs {
                 strokes: strokes.as_deref(),
@@ -126,6 +179,18 @@ fn main() -> ExitCode {
                 spacing,
                 duration,
                 quiet,
+                image: image.as_deref(),
+                png_frames: frames.as_deref(),
+                every,
+                width,
+                height,
+                scale,
+                renderer,
+                illuminant: &illuminant,
+                sixteen: png16,
+                pigment_table: pigments.as_deref(),
+                wetness,
+                weave,
             })
         }
         Command::Verify { quick, json, case } => verify::run(quick, json, case.as_deref()),

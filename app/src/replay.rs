@@ -1,13 +1,20 @@
-//! `furrow replay`: run a stroke file headlessly and write the paint's VTK frames, the
-//! brush's fibers, parent records and `stats.jsonl` (as `furrow simulate` does for scenes).
-//! Everything is checked before anything is written: a malformed stroke file exits non-zero
-//! with the JSON path of the fault and leaves no output behind.
+//! `furrow replay`: run a stroke file headlessly into a pigment-shaded canvas image (`-o`),
+//! PNG frames (`--frames DIR --every N`), and/or the paint's VTK frames, the brush's fibers,
+//! parent records and `stats.jsonl` (`--out DIR`, as `furrow simulate` does for scenes).
+//! Everything is checked before anything is written: a malformed stroke file or request
+//! exits non-zero with the place of the fault and leaves no output behind; every file is
+//! written atomically.
 
 use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
+use furrow_brushes::replay::setup::PIGMENT_CHANNEL;
 use furrow_brushes::replay::{self, Replay, ReplayOptions, output};
+use furrow_core::render::ShadeSettings;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::render::{self, CanvasRenderer, RenderRequest, RendererChoice};
 use furrow_brushes::stroke::StrokeFile;
 use furrow_core::output::lineage::lineage_json;
 use furrow_core::output::{write_atomic, write_vtk};
@@ -31,6 +38,40 @@ pub struct ReplayArgs<'a> {
     pub duration: Option<f64>,
     /// Print nothing but errors.
     pub quiet: bool,
+    /// The final canvas image (PNG).
+    pub image: Option<&'a Path>,
+    /// PNG frames into this directory, every `every`-th output frame.
+    pub png_frames: Option<&'a Path>,
+    pub every: usize,
+    /// Image width/height (pixels) or pixels per millimetre.
+    pub width: Option<usize>,
+    pub height: Option<usize>,
+    pub scale: Option<f64>,
+    pub renderer: RendererChoice,
+    pub illuminant: &'a str,
+    /// 16-bit PNGs.
+    pub sixteen: bool,
+    /// A pigment table (CSV) instead of the shipped set.
+    pub pigment_table: Option<&'a Path>,
+    /// Shading overrides.
+    pub wetness: Option<f64>,
+    pub weave: Option<f64>,
+}
+
+/// The progress bar on stderr: simulated time (µs) against the replay's end, with steps and
+/// an ETA; hidden with `--quiet` (and by indicatif when stderr is not a terminal).
+fn progress_bar(end: f64, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some((end * 1e6) as u64), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:32} {prefix}  {msg}  ETA {eta}",
+        )
+        .expect("a valid template"),
+    );
+    bar
 }
 
 /// Runs the replay.
@@ -57,6 +98,47 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
         Some(d) => d.min(replay.duration()),
         None => replay.duration(),
     };
+    let wants_images = args.image.is_some() || args.png_frames.is_some();
+    let mut renderer = if wants_images {
+        if args.every == 0 {
+            anyhow::bail!("--every must be at least 1");
+        }
+        let mut settings = ShadeSettings::default();
+        if let Some(w) = args.wetness {
+            settings.wetness = w;
+        }
+        if let Some(a) = args.weave {
+            settings.weave_amplitude = a;
+        }
+        let canvas = [replay.file.canvas.width, replay.file.canvas.height];
+        let size = render::image_size(canvas, args.width, args.height, args.scale)?;
+        let r = CanvasRenderer::new(RenderRequest {
+            pigments: &replay.file.pigments,
+            file_name: &replay.file_name,
+            canvas,
+            size,
+            pigment_table: args.pigment_table,
+            illuminant: args.illuminant,
+            settings,
+            renderer: args.renderer,
+            channel: PIGMENT_CHANNEL,
+            quiet: args.quiet,
+        })?;
+        Some(r)
+    } else {
+        None
+    };
+    for p in [args.image, args.stats].into_iter().flatten() {
+        if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty())
+            && !dir.is_dir()
+        {
+            anyhow::bail!("cannot write {}: directory {} does not exist", p.display(), dir.display());
+        }
+    }
+    if let Some(dir) = args.png_frames {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create frame directory {}", dir.display()))?;
+    }
     let out = args.out;
     if let Some(out) = out {
         std::fs::create_dir_all(out)
@@ -97,25 +179,57 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
     };
     replay.sim.evaluate_rheology()?;
     let mut last = emit(&mut replay, 0)?;
-    if !args.quiet {
-        eprintln!(
-            "furrow: {} — {:.3} s, {} brush(es), {} paint particles at the start",
-            replay.file_name,
-            end,
-            replay.file.brushes.len(),
-            last.paint.particles
-        );
-    }
+    let bar = progress_bar(end, args.quiet);
+    bar.println(format!(
+        "furrow: {} — {:.3} s, {} brush(es), {} paint particles at the start{}",
+        replay.file_name,
+        end,
+        replay.file.brushes.len(),
+        last.paint.particles,
+        renderer
+            .as_ref()
+            .map_or(String::new(), |r| format!(", images by {}", r.renderer_name()))
+    ));
+    let mut png_frame = |replay: &Replay, frame: usize| -> Result<()> {
+        if let (Some(dir), Some(r)) = (args.png_frames, renderer.as_mut())
+            && frame % args.every == 0
+        {
+            let image = r.render(&replay.sim.complex)?;
+            render::write_png(&dir.join(format!("frame_{frame:05}.png")), &image, args.sixteen)?;
+        }
+        Ok(())
+    };
+    png_frame(&replay, 0)?;
     for frame in 1..=n_frames {
         let t = (frame as f64 * interval).min(end);
-        replay.advance_to(t)?;
+        while replay.time() < t * (1.0 - 1e-12) {
+            let left = t - replay.time();
+            replay.step(left)?;
+            bar.set_position((replay.time() * 1e6) as u64);
+            bar.set_prefix(format!("t = {:.4}/{end:.3} s", replay.time()));
+        }
         last = emit(&mut replay, frame)?;
+        png_frame(&replay, frame)?;
+        let p = &last.paint;
+        bar.set_message(format!(
+            "step {}  tets {} tris {} segs {}",
+            p.steps, p.tets, p.triangles, p.segments
+        ));
+    }
+    bar.finish_and_clear();
+    drop(png_frame);
+    if let (Some(path), Some(r)) = (args.image, renderer.as_mut()) {
+        let image = r.render(&replay.sim.complex)?;
+        render::write_png(path, &image, args.sixteen)?;
+        let (on, off) = r.last_volume;
         if !args.quiet {
-            let p = &last.paint;
             eprintln!(
-                "frame {frame:4}/{n_frames}  t = {:.4} s  steps {:6}  tets {} tris {} segs {}  \
-                 touched {}",
-                p.time, p.steps, p.tets, p.triangles, p.segments, last.coupling.touched
+                "furrow: wrote {} ({}×{}, paint volume on the canvas {:.4e} m³, off it {:.1e} m³)",
+                path.display(),
+                image.cols,
+                image.rows,
+                on,
+                off
             );
         }
     }

@@ -7,8 +7,8 @@
 //! - the radial part approaching the axis is removed, `u ← u − δ min(0, u·n) n`, with n the
 //!   unit vector from the axis to the particle, so paint is pushed aside and not run through;
 //! - a particle inside the capsule is given at least the radial speed `δ (r − d)/τ`,
-//!   `τ = max(Δt, r/max(|w| + |u|, 1 cm/s))`: out within the step, but never faster than the
-//!   fiber and the paint move relative to the canvas, so the push-out cannot shrink the CFL step;
+//!   `τ = max(Δt, r/max(|w|, 1 cm/s))`: out within the step, but never faster than the fiber
+//!   moves, so the push-out cannot shrink the CFL step;
 //! - the rest of u (along the axis and around it) is damped by `δ β_t`, the drag of the fiber
 //!   on the paint it touches (β_t = [`ImmersedSettings::tangential_drag`]).
 //!
@@ -100,7 +100,7 @@ pub fn corrected_velocity(
         // Out over one step, but no faster than the fiber moves (or 1 cm/s for a fiber at
         // rest): a speed (r − d)/Δt would feed back into the CFL step and halve Δt every
         // step (measured: Δt fell from 1 ms to 20 µs within 0.03 s of the glob drag).
-        let speed = (w.length() + u.length()).max(PUSH_OUT_FLOOR);
+        let speed = w.length().max(PUSH_OUT_FLOOR);
         let tau = dt.max(c.radius / speed);
         un_new = un_new.max(delta * (c.radius - d) / tau);
     }
