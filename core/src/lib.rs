@@ -11,8 +11,9 @@
 //! Map: [`complex`] (particles, elements, DOFs, control volumes), [`ops`] (G, G_N,
 //! transfers, assembly), [`solve`] (PCG, preconditioners, direct Cholesky), [`rheology`]
 //! (viscosity laws, presets), [`contact`] (kinematic solids, friction), [`step`] (the time
-//! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`verify`]
-//! (closed-form verification cases).
+//! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`pigment`]
+//! (Kubelka–Munk), [`render`] (the CPU reference canvas renderer of `docs/rendering.md`),
+//! [`verify`] (closed-form verification cases).
 //!
 //! ```
 //! use furrow_core::scene::{spec::DEMO_SCENE, Scene};
@@ -44,6 +45,7 @@ pub mod mesh;
 pub mod ops;
 pub mod output;
 pub mod pigment;
+pub mod render;
 pub mod rheology;
 pub mod scene;
 pub mod solve;
