@@ -1,7 +1,10 @@
 //! # furrow-shaders
 //!
-//! The WGSL sources of furrow's renderer (Kubelka–Munk pigment shading of the canvas height
-//! field, paper §9), exposed as strings and validated by naga in tests, so the offscreen and
-//! on-screen renderers and the CPU reference share one shading model.
+//! The GPU side of furrow's renderer (Kubelka–Munk pigment shading of the canvas height
+//! field, paper §9; `docs/rendering.md`): [`canvas`] holds the WGSL compute shader and its
+//! headless wgpu driver. The CPU reference of the same model is `furrow_core::render`; the
+//! tests compare the two with FLIP.
 //!
-//! This crate is empty until the rendering issue lands: nothing here pretends to work yet.
+//! This crate does not depend on furrow-core: its inputs are plain slices and numbers.
+
+pub mod canvas;
