@@ -123,35 +123,43 @@ pub struct GpuCanvasRenderer {
 }
 
 impl GpuCanvasRenderer {
-    /// Opens the first adapter wgpu offers without a surface (honouring `WGPU_BACKEND`),
-    /// falling back to a software adapter, and builds the pipeline.
+    /// Opens a headless adapter (no surface) and builds the pipeline. `WGPU_BACKEND` picks
+    /// the backends when set; otherwise Vulkan/Metal/DX12 are tried first and GL only if they
+    /// offer nothing (GL probing is noisy on headless machines). On each, any adapter is
+    /// asked for, then a software fallback.
     pub fn new() -> Result<Self, GpuError> {
-        let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-        let backends = desc.backends;
-        let instance = wgpu::Instance::new(desc);
+        let attempts = match wgpu::Backends::from_env() {
+            Some(env) => vec![env],
+            None => vec![wgpu::Backends::PRIMARY, wgpu::Backends::SECONDARY],
+        };
         let mut tried = Vec::new();
         let mut adapter = None;
-        for fallback in [false, true] {
-            let options = wgpu::RequestAdapterOptions {
-                power_preference: wgpu::PowerPreference::HighPerformance,
-                force_fallback_adapter: fallback,
-                compatible_surface: None,
-                apply_limit_buckets: false,
-            };
-            match pollster::block_on(instance.request_adapter(&options)) {
-                Ok(a) => {
-                    adapter = Some(a);
-                    break;
+        'backends: for backends in attempts {
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+            desc.backends = backends;
+            let instance = wgpu::Instance::new(desc);
+            for fallback in [false, true] {
+                let options = wgpu::RequestAdapterOptions {
+                    power_preference: wgpu::PowerPreference::HighPerformance,
+                    force_fallback_adapter: fallback,
+                    compatible_surface: None,
+                    apply_limit_buckets: false,
+                };
+                match pollster::block_on(instance.request_adapter(&options)) {
+                    Ok(a) => {
+                        adapter = Some(a);
+                        break 'backends;
+                    }
+                    Err(e) => tried.push(format!(
+                        "{} adapter on {backends:?}: {e}",
+                        if fallback { "a fallback (software)" } else { "any" }
+                    )),
                 }
-                Err(e) => tried.push(format!(
-                    "{} adapter on backends {backends:?}: {e}",
-                    if fallback { "fallback (software)" } else { "any" }
-                )),
             }
+            let listed = pollster::block_on(instance.enumerate_adapters(backends));
+            tried.push(format!("{} adapter(s) enumerated on {backends:?}", listed.len()));
         }
         let Some(adapter) = adapter else {
-            let listed = pollster::block_on(instance.enumerate_adapters(backends));
-            tried.push(format!("{} adapters enumerated", listed.len()));
             return Err(GpuError::NoAdapter { tried: tried.join("; ") });
         };
         let info = adapter.get_info();
