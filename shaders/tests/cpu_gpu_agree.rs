@@ -8,7 +8,9 @@
 
 use std::time::Instant;
 
-use furrow_core::render::{HeightField, LinearImage, ShadeSettings, SpectralInputs, encode, shade_cpu};
+use furrow_core::render::{
+    HeightField, LinearImage, ShadeSettings, SpectralInputs, encode, shade_cpu,
+};
 use furrow_shaders::canvas::{GpuCanvasInputs, GpuCanvasParams, GpuCanvasRenderer};
 
 const BANDS: usize = 36;
@@ -36,7 +38,8 @@ fn g(l: f64, mu: f64, s1: f64, s2: f64) -> f64 {
 
 fn cmf(l: f64) -> [f64; 3] {
     [
-        1.056 * g(l, 599.8, 37.9, 31.0) + 0.362 * g(l, 442.0, 16.0, 26.7) - 0.065 * g(l, 501.1, 20.4, 26.2),
+        1.056 * g(l, 599.8, 37.9, 31.0) + 0.362 * g(l, 442.0, 16.0, 26.7)
+            - 0.065 * g(l, 501.1, 20.4, 26.2),
         0.821 * g(l, 568.8, 46.9, 40.5) + 0.286 * g(l, 530.9, 16.3, 31.1),
         1.217 * g(l, 437.0, 11.8, 36.0) + 0.681 * g(l, 459.0, 26.0, 13.8),
     ]
@@ -48,8 +51,14 @@ fn rgb_weights() -> Vec<f64> {
         let l = l * 1e-9;
         1.0 / (l.powi(5) * ((1.4388e-2 / (l * 6504.0)).exp() - 1.0))
     };
-    let m = [[3.2406, -1.5372, -0.4986], [-0.9689, 1.8758, 0.0415], [0.0557, -0.2040, 1.0570]];
-    let norm: f64 = (0..BANDS).map(|j| planck(wavelength(j)) * cmf(wavelength(j))[1]).sum();
+    let m = [
+        [3.2406, -1.5372, -0.4986],
+        [-0.9689, 1.8758, 0.0415],
+        [0.0557, -0.2040, 1.0570],
+    ];
+    let norm: f64 = (0..BANDS)
+        .map(|j| planck(wavelength(j)) * cmf(wavelength(j))[1])
+        .sum();
     let mut w = vec![0.0; 3 * BANDS];
     for j in 0..BANDS {
         let xyz = cmf(wavelength(j));
@@ -77,7 +86,10 @@ fn spectra() -> SpectralInputs {
                 0 => (80.0 + 400.0 * (1.0 - sigmoid(l, 420.0, 12.0)), 6.0e4),
                 1 => (2.0e3 + 9.0e4 * sigmoid(l, 520.0, 25.0), 1.5e4),
                 2 => (1.0e5 * (1.0 - sigmoid(l, 500.0, 15.0)) + 500.0, 3.0e4),
-                _ => (6.0e4 * g(l, 520.0, 60.0, 35.0) + 1.0e3, 2.0e4 + 1.0e4 * sigmoid(l, 600.0, 40.0)),
+                _ => (
+                    6.0e4 * g(l, 520.0, 60.0, 35.0) + 1.0e3,
+                    2.0e4 + 1.0e4 * sigmoid(l, 600.0, 40.0),
+                ),
             };
             k.push(kk);
             s.push(ss);
@@ -87,7 +99,9 @@ fn spectra() -> SpectralInputs {
         bands: BANDS,
         k,
         s,
-        ground: (0..BANDS).map(|j| 0.72 + 0.12 * sigmoid(wavelength(j), 470.0, 30.0)).collect(),
+        ground: (0..BANDS)
+            .map(|j| 0.72 + 0.12 * sigmoid(wavelength(j), 470.0, 30.0))
+            .collect(),
         rgb_weights: rgb_weights(),
     }
 }
@@ -105,13 +119,23 @@ fn scene(n: usize) -> Scene {
     let dx = 0.01 / n as f64;
     let mut height = Vec::with_capacity(n * n);
     let mut pigment = Vec::with_capacity(n * n * 4);
-    let bumps = [(0.3, 0.35, 0.12, 1.0e-3), (0.7, 0.6, 0.08, 6.0e-4), (0.45, 0.75, 0.05, 3.0e-4), (0.8, 0.2, 0.1, 2.0e-4)];
+    let bumps = [
+        (0.3, 0.35, 0.12, 1.0e-3),
+        (0.7, 0.6, 0.08, 6.0e-4),
+        (0.45, 0.75, 0.05, 3.0e-4),
+        (0.8, 0.2, 0.1, 2.0e-4),
+    ];
     for row in 0..n {
         for col in 0..n {
-            let (u, v) = ((col as f64 + 0.5) / n as f64, 1.0 - (row as f64 + 0.5) / n as f64);
+            let (u, v) = (
+                (col as f64 + 0.5) / n as f64,
+                1.0 - (row as f64 + 0.5) / n as f64,
+            );
             let mut h: f64 = bumps
                 .iter()
-                .map(|&(cx, cy, r, a)| a * (-((u - cx).powi(2) + (v - cy).powi(2)) / (2.0 * r * r)).exp())
+                .map(|&(cx, cy, r, a)| {
+                    a * (-((u - cx).powi(2) + (v - cy).powi(2)) / (2.0 * r * r)).exp()
+                })
                 .sum();
             // Ridges and troughs of a brushed band across the middle.
             let band = (-((v - 0.5 - 0.15 * (6.0 * u).sin()) / 0.12).powi(2)).exp();
@@ -129,7 +153,12 @@ fn scene(n: usize) -> Scene {
             pigment.extend(c);
         }
     }
-    Scene { n, dx, height, pigment }
+    Scene {
+        n,
+        dx,
+        height,
+        pigment,
+    }
 }
 
 impl Scene {
@@ -220,20 +249,39 @@ fn compare(cpu: &LinearImage, gpu: &[[f32; 4]]) -> Agreement {
             linear_max = linear_max.max((c[k] - g[k] as f64).abs());
         }
     }
-    let gpu8: Vec<u8> = gpu.iter().flat_map(|p| [p[0], p[1], p[2]]).map(|u| encode::srgb8(u as f64)).collect();
+    let gpu8: Vec<u8> = gpu
+        .iter()
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .map(|u| encode::srgb8(u as f64))
+        .collect();
     let (w, h) = (cpu.cols as u32, cpu.rows as u32);
     let reference = nv_flip::FlipImageRgb8::with_data(w, h, &cpu.to_srgb8());
     let test = nv_flip::FlipImageRgb8::with_data(w, h, &gpu8);
     let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
     let pool = nv_flip::FlipPool::from_image(&error);
-    Agreement { flip_mean: pool.mean(), flip_max: pool.max_value(), linear_max }
+    Agreement {
+        flip_mean: pool.mean(),
+        flip_max: pool.max_value(),
+        linear_max,
+    }
 }
 
 fn cases() -> Vec<(&'static str, ShadeSettings)> {
     let wet = ShadeSettings::default();
-    let dry = ShadeSettings { wetness: 0.0, ..wet.clone() };
-    let weave = |s: &ShadeSettings| ShadeSettings { weave_amplitude: 4e-5, ..s.clone() };
-    vec![("wet", wet.clone()), ("wet+weave", weave(&wet)), ("dry", dry.clone()), ("dry+weave", weave(&dry))]
+    let dry = ShadeSettings {
+        wetness: 0.0,
+        ..wet.clone()
+    };
+    let weave = |s: &ShadeSettings| ShadeSettings {
+        weave_amplitude: 4e-5,
+        ..s.clone()
+    };
+    vec![
+        ("wet", wet.clone()),
+        ("wet+weave", weave(&wet)),
+        ("dry", dry.clone()),
+        ("dry+weave", weave(&dry)),
+    ]
 }
 
 #[test]
@@ -252,7 +300,8 @@ fn gpu_agrees_with_cpu_reference_under_flip() {
             "{name:10} FLIP mean {:.6} max {:.6}  linear max |Δ| {:.3e}",
             a.flip_mean, a.flip_max, a.linear_max
         );
-        if !(a.flip_mean <= 0.01) || !(a.linear_max < 2e-3) {
+        let agrees = a.flip_mean <= 0.01 && a.linear_max < 2e-3; // false on NaN too
+        if !agrees {
             failures.push(name);
         }
     }
@@ -267,7 +316,10 @@ fn the_scene_exercises_every_regime() {
     let bare = sc.height.iter().filter(|&&h| h == 0.0).count();
     let thin = sc.height.iter().filter(|&&h| h > 0.0 && h < 5e-6).count();
     let thick = sc.height.iter().filter(|&&h| h > 5e-4).count();
-    assert!(bare > 1000 && thin > 50 && thick > 1000, "bare {bare}, thin {thin}, thick {thick}");
+    assert!(
+        bare > 1000 && thin > 50 && thick > 1000,
+        "bare {bare}, thin {thin}, thick {thick}"
+    );
     let cpu = shade_cpu(&sc.field(), &spectra(), &ShadeSettings::default()).unwrap();
     let brightest = cpu.rgb.iter().map(|p| p[1]).fold(0.0, f64::max);
     assert!(brightest > 0.9, "a highlight shows ({brightest})");
@@ -277,7 +329,10 @@ fn the_scene_exercises_every_regime() {
 fn banded_render_is_bit_identical_and_large_images_work() {
     let gpu = renderer();
     let sp = spectra();
-    let st = ShadeSettings { weave_amplitude: 4e-5, ..ShadeSettings::default() };
+    let st = ShadeSettings {
+        weave_amplitude: 4e-5,
+        ..ShadeSettings::default()
+    };
     // 1024² in one go (16 MiB of output), then in bands of 100 rows.
     let sc = scene(1024);
     let data = gpu_data(&sc.field(), &sp, &st);
@@ -285,11 +340,20 @@ fn banded_render_is_bit_identical_and_large_images_work() {
     assert_eq!(whole.len(), 1024 * 1024);
     let banded = renderer().with_max_binding_bytes(1024 * 16 * 100);
     let parts = banded.render(&data.inputs()).expect("banded render");
-    assert!(whole.iter().flatten().zip(parts.iter().flatten()).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(
+        whole
+            .iter()
+            .flatten()
+            .zip(parts.iter().flatten())
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
     // And it still matches the CPU.
     let cpu = shade_cpu(&sc.field(), &sp, &st).unwrap();
     let a = compare(&cpu, &whole);
-    eprintln!("1024² wet+weave FLIP mean {:.6} max {:.6} linear max {:.3e}", a.flip_mean, a.flip_max, a.linear_max);
+    eprintln!(
+        "1024² wet+weave FLIP mean {:.6} max {:.6} linear max {:.3e}",
+        a.flip_mean, a.flip_max, a.linear_max
+    );
     assert!(a.flip_mean <= 0.01);
 }
 
@@ -304,7 +368,12 @@ fn bad_inputs_are_refused() {
     assert!(err.contains("height"), "{err}");
     let mut inputs = data.inputs();
     inputs.params.light = [0.0, 0.0, -1.0];
-    assert!(gpu.render(&inputs).unwrap_err().to_string().contains("light"));
+    assert!(
+        gpu.render(&inputs)
+            .unwrap_err()
+            .to_string()
+            .contains("light")
+    );
     // No pigments at all, bare canvas: W · R_g everywhere.
     let mut inputs = data.inputs();
     inputs.params.pigments = 0;
@@ -315,9 +384,11 @@ fn bad_inputs_are_refused() {
     inputs.height = &zero;
     let out = gpu.render(&inputs).unwrap();
     let sp = spectra();
-    for c in 0..3 {
-        let expect: f64 = (0..BANDS).map(|j| sp.rgb_weights[c * BANDS + j] * sp.ground[j]).sum();
-        assert!((out[0][c] as f64 - expect).abs() < 1e-5);
+    for (c, &got) in out[0][..3].iter().enumerate() {
+        let expect: f64 = (0..BANDS)
+            .map(|j| sp.rgb_weights[c * BANDS + j] * sp.ground[j])
+            .sum();
+        assert!((got as f64 - expect).abs() < 1e-5);
     }
 }
 
@@ -327,7 +398,10 @@ fn bad_inputs_are_refused() {
 fn timings_cpu_vs_gpu() {
     let gpu = renderer();
     let sp = spectra();
-    let st = ShadeSettings { weave_amplitude: 4e-5, ..ShadeSettings::default() };
+    let st = ShadeSettings {
+        weave_amplitude: 4e-5,
+        ..ShadeSettings::default()
+    };
     for n in [512, 1024] {
         let sc = scene(n);
         let data = gpu_data(&sc.field(), &sp, &st);

@@ -73,31 +73,57 @@ impl SpectralInputs {
         if n == 0 {
             return Err("bands must be positive".into());
         }
-        if self.k.len() % n != 0 {
-            return Err(format!("k has {} values, not a multiple of bands = {n}", self.k.len()));
+        if !self.k.len().is_multiple_of(n) {
+            return Err(format!(
+                "k has {} values, not a multiple of bands = {n}",
+                self.k.len()
+            ));
         }
         if self.s.len() != self.k.len() {
-            return Err(format!("s has {} values, k has {}", self.s.len(), self.k.len()));
+            return Err(format!(
+                "s has {} values, k has {}",
+                self.s.len(),
+                self.k.len()
+            ));
         }
         if self.ground.len() != n {
-            return Err(format!("ground has {} values, bands = {n}", self.ground.len()));
+            return Err(format!(
+                "ground has {} values, bands = {n}",
+                self.ground.len()
+            ));
         }
         if self.rgb_weights.len() != 3 * n {
-            return Err(format!("rgb_weights has {} values, 3 × bands = {}", self.rgb_weights.len(), 3 * n));
+            return Err(format!(
+                "rgb_weights has {} values, 3 × bands = {}",
+                self.rgb_weights.len(),
+                3 * n
+            ));
         }
         let bad = |v: &[f64], ok: &dyn Fn(f64) -> bool| v.iter().position(|&x| !ok(x));
         let nonneg = |x: f64| x >= 0.0 && x.is_finite();
         if let Some(i) = bad(&self.k, &nonneg) {
-            return Err(format!("k[{i}] = {} must be non-negative and finite", self.k[i]));
+            return Err(format!(
+                "k[{i}] = {} must be non-negative and finite",
+                self.k[i]
+            ));
         }
         if let Some(i) = bad(&self.s, &nonneg) {
-            return Err(format!("s[{i}] = {} must be non-negative and finite", self.s[i]));
+            return Err(format!(
+                "s[{i}] = {} must be non-negative and finite",
+                self.s[i]
+            ));
         }
         if let Some(i) = bad(&self.ground, &|x| (0.0..=1.0).contains(&x)) {
-            return Err(format!("ground[{i}] = {} must be in [0, 1]", self.ground[i]));
+            return Err(format!(
+                "ground[{i}] = {} must be in [0, 1]",
+                self.ground[i]
+            ));
         }
         if let Some(i) = bad(&self.rgb_weights, &|x: f64| x.is_finite()) {
-            return Err(format!("rgb_weights[{i}] = {} must be finite", self.rgb_weights[i]));
+            return Err(format!(
+                "rgb_weights[{i}] = {} must be finite",
+                self.rgb_weights[i]
+            ));
         }
         Ok(())
     }
@@ -130,13 +156,19 @@ impl HeightField<'_> {
             .checked_mul(self.rows)
             .ok_or_else(|| format!("cols × rows overflows ({} × {})", self.cols, self.rows))?;
         if !(self.dx > 0.0 && self.dx.is_finite() && self.dy > 0.0 && self.dy.is_finite()) {
-            return Err(format!("dx, dy must be positive and finite, got {}, {}", self.dx, self.dy));
+            return Err(format!(
+                "dx, dy must be positive and finite, got {}, {}",
+                self.dx, self.dy
+            ));
         }
         if !(self.origin[0].is_finite() && self.origin[1].is_finite()) {
             return Err(format!("origin must be finite, got {:?}", self.origin));
         }
         if self.height.len() != pixels {
-            return Err(format!("height has {} values, cols × rows = {pixels}", self.height.len()));
+            return Err(format!(
+                "height has {} values, cols × rows = {pixels}",
+                self.height.len()
+            ));
         }
         if self.pigment.len() != pixels * pigments {
             return Err(format!(
@@ -145,11 +177,25 @@ impl HeightField<'_> {
                 pixels * pigments
             ));
         }
-        if let Some(i) = self.height.iter().position(|&h| !(h >= 0.0 && h.is_finite())) {
-            return Err(format!("height[{i}] = {} must be non-negative and finite", self.height[i]));
+        if let Some(i) = self
+            .height
+            .iter()
+            .position(|&h| !(h >= 0.0 && h.is_finite()))
+        {
+            return Err(format!(
+                "height[{i}] = {} must be non-negative and finite",
+                self.height[i]
+            ));
         }
-        if let Some(i) = self.pigment.iter().position(|&c| !(c >= 0.0 && c.is_finite())) {
-            return Err(format!("pigment[{i}] = {} must be non-negative and finite", self.pigment[i]));
+        if let Some(i) = self
+            .pigment
+            .iter()
+            .position(|&c| !(c >= 0.0 && c.is_finite()))
+        {
+            return Err(format!(
+                "pigment[{i}] = {} must be non-negative and finite",
+                self.pigment[i]
+            ));
         }
         Ok(())
     }
@@ -186,7 +232,12 @@ pub enum ShadeError {
 
 /// Surface height `Z = H + weave` at a pixel centre (§4, §5).
 fn surface_z(field: &HeightField, settings: &ShadeSettings, col: usize, row: usize) -> f64 {
-    let w = surface::weave(field.x(col), field.y(row), settings.weave_period, settings.weave_amplitude);
+    let w = surface::weave(
+        field.x(col),
+        field.y(row),
+        settings.weave_period,
+        settings.weave_amplitude,
+    );
     field.height[row * field.cols + col] + w
 }
 
@@ -218,7 +269,12 @@ pub fn surface_gradient(
 }
 
 /// The unit normal `normalize(−∂Z/∂x, −∂Z/∂y, 1)` at pixel (col, row).
-pub fn surface_normal(field: &HeightField, settings: &ShadeSettings, col: usize, row: usize) -> [f64; 3] {
+pub fn surface_normal(
+    field: &HeightField,
+    settings: &ShadeSettings,
+    col: usize,
+    row: usize,
+) -> [f64; 3] {
     let (gx, gy) = surface_gradient(field, settings, col, row);
     let n = (gx * gx + gy * gy + 1.0).sqrt();
     [-gx / n, -gy / n, 1.0 / n]
@@ -271,22 +327,28 @@ pub fn shade_cpu(
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 
     let mut rgb = vec![[0.0; 3]; field.cols * field.rows];
-    rgb.par_chunks_mut(field.cols.max(1)).enumerate().for_each(|(row, out)| {
-        for (col, px) in out.iter_mut().enumerate() {
-            let i = row * field.cols + col;
-            let conc = &field.pigment[i * pigments..(i + 1) * pigments];
-            let (albedo, alpha) = pixel_albedo(field.height[i], conc, spectra, settings);
-            let normal = surface_normal(field, settings, col, row);
-            let d = surface::diffuse_factor(dot(normal, l), l[2], settings.ambient);
-            let s = surface::specular(
-                dot(normal, half),
-                settings.wetness,
-                alpha,
-                settings.specular_strength,
-                settings.specular_exponent,
-            );
-            *px = std::array::from_fn(|c| albedo[c] * d + s * white[c]);
-        }
-    });
-    Ok(LinearImage { cols: field.cols, rows: field.rows, rgb })
+    rgb.par_chunks_mut(field.cols.max(1))
+        .enumerate()
+        .for_each(|(row, out)| {
+            for (col, px) in out.iter_mut().enumerate() {
+                let i = row * field.cols + col;
+                let conc = &field.pigment[i * pigments..(i + 1) * pigments];
+                let (albedo, alpha) = pixel_albedo(field.height[i], conc, spectra, settings);
+                let normal = surface_normal(field, settings, col, row);
+                let d = surface::diffuse_factor(dot(normal, l), l[2], settings.ambient);
+                let s = surface::specular(
+                    dot(normal, half),
+                    settings.wetness,
+                    alpha,
+                    settings.specular_strength,
+                    settings.specular_exponent,
+                );
+                *px = std::array::from_fn(|c| albedo[c] * d + s * white[c]);
+            }
+        });
+    Ok(LinearImage {
+        cols: field.cols,
+        rows: field.rows,
+        rgb,
+    })
 }

@@ -41,7 +41,12 @@ impl Scene {
                 pigment.extend([0.6, 0.3 + 0.01 * col as f64]);
             }
         }
-        Self { cols, rows, height, pigment }
+        Self {
+            cols,
+            rows,
+            height,
+            pigment,
+        }
     }
 
     fn field(&self) -> HeightField<'_> {
@@ -58,7 +63,10 @@ impl Scene {
 }
 
 fn dry() -> ShadeSettings {
-    ShadeSettings { wetness: 0.0, ..ShadeSettings::default() }
+    ShadeSettings {
+        wetness: 0.0,
+        ..ShadeSettings::default()
+    }
 }
 
 #[test]
@@ -69,7 +77,10 @@ fn defaults_are_those_of_the_spec_and_valid() {
     let n = (0.35f64 * 0.35 + 0.45 * 0.45 + 0.82 * 0.82).sqrt();
     assert!((l[0] + 0.35 / n).abs() < 1e-15 && (l[2] - 0.82 / n).abs() < 1e-15);
     assert_eq!((s.ambient, s.wetness, s.k1, s.k2), (0.3, 1.0, 0.04, 0.6));
-    assert_eq!((s.coverage_height, s.specular_strength, s.specular_exponent), (5e-6, 0.5, 60.0));
+    assert_eq!(
+        (s.coverage_height, s.specular_strength, s.specular_exponent),
+        (5e-6, 0.5, 60.0)
+    );
     assert_eq!((s.weave_period, s.weave_amplitude), (8e-4, 0.0));
     let round: ShadeSettings = toml::from_str(&toml::to_string(&s).unwrap()).unwrap();
     assert_eq!(round, s);
@@ -79,24 +90,93 @@ fn defaults_are_those_of_the_spec_and_valid() {
 fn validation_names_the_bad_field() {
     let d = ShadeSettings::default;
     let cases: Vec<(ShadeSettings, &str)> = vec![
-        (ShadeSettings { light: [0.0, 0.0, 0.0], ..d() }, "light"),
-        (ShadeSettings { light: [0.3, 0.1, -0.5], ..d() }, "light"),
-        (ShadeSettings { light: [f64::NAN, 0.0, 1.0], ..d() }, "light"),
-        (ShadeSettings { ambient: 1.5, ..d() }, "ambient"),
-        (ShadeSettings { wetness: -0.1, ..d() }, "wetness"),
+        (
+            ShadeSettings {
+                light: [0.0, 0.0, 0.0],
+                ..d()
+            },
+            "light",
+        ),
+        (
+            ShadeSettings {
+                light: [0.3, 0.1, -0.5],
+                ..d()
+            },
+            "light",
+        ),
+        (
+            ShadeSettings {
+                light: [f64::NAN, 0.0, 1.0],
+                ..d()
+            },
+            "light",
+        ),
+        (
+            ShadeSettings {
+                ambient: 1.5,
+                ..d()
+            },
+            "ambient",
+        ),
+        (
+            ShadeSettings {
+                wetness: -0.1,
+                ..d()
+            },
+            "wetness",
+        ),
         (ShadeSettings { k1: 1.0, ..d() }, "k1"),
-        (ShadeSettings { k2: f64::NAN, ..d() }, "k2"),
-        (ShadeSettings { coverage_height: 0.0, ..d() }, "coverage_height"),
-        (ShadeSettings { specular_strength: -1.0, ..d() }, "specular_strength"),
-        (ShadeSettings { specular_exponent: f64::INFINITY, ..d() }, "specular_exponent"),
-        (ShadeSettings { weave_period: 0.0, ..d() }, "weave_period"),
-        (ShadeSettings { weave_amplitude: -1e-5, ..d() }, "weave_amplitude"),
+        (
+            ShadeSettings {
+                k2: f64::NAN,
+                ..d()
+            },
+            "k2",
+        ),
+        (
+            ShadeSettings {
+                coverage_height: 0.0,
+                ..d()
+            },
+            "coverage_height",
+        ),
+        (
+            ShadeSettings {
+                specular_strength: -1.0,
+                ..d()
+            },
+            "specular_strength",
+        ),
+        (
+            ShadeSettings {
+                specular_exponent: f64::INFINITY,
+                ..d()
+            },
+            "specular_exponent",
+        ),
+        (
+            ShadeSettings {
+                weave_period: 0.0,
+                ..d()
+            },
+            "weave_period",
+        ),
+        (
+            ShadeSettings {
+                weave_amplitude: -1e-5,
+                ..d()
+            },
+            "weave_amplitude",
+        ),
     ];
     for (s, field) in cases {
         let err = s.validate().unwrap_err();
         assert!(err.starts_with(field), "{field}: {err}");
     }
-    assert!(toml::from_str::<ShadeSettings>("wetnes = 1.0").is_err(), "unknown fields are refused");
+    assert!(
+        toml::from_str::<ShadeSettings>("wetnes = 1.0").is_err(),
+        "unknown fields are refused"
+    );
 }
 
 #[test]
@@ -105,14 +185,23 @@ fn inputs_are_checked() {
     let mut sp = spectra();
     sp.ground.pop();
     let err = shade_cpu(&sc.field(), &sp, &dry()).unwrap_err();
-    assert!(matches!(err, ShadeError::Spectra(ref m) if m.contains("ground")), "{err}");
+    assert!(
+        matches!(err, ShadeError::Spectra(ref m) if m.contains("ground")),
+        "{err}"
+    );
     let mut bad = Scene::new(3, 2, |_, _| 1e-4);
     bad.pigment.pop();
     let err = shade_cpu(&bad.field(), &spectra(), &dry()).unwrap_err();
-    assert!(matches!(err, ShadeError::Field(ref m) if m.contains("pigment")), "{err}");
+    assert!(
+        matches!(err, ShadeError::Field(ref m) if m.contains("pigment")),
+        "{err}"
+    );
     bad = Scene::new(3, 2, |_, _| -1e-4);
     let err = shade_cpu(&bad.field(), &spectra(), &dry()).unwrap_err();
-    assert!(matches!(err, ShadeError::Field(ref m) if m.contains("height")), "{err}");
+    assert!(
+        matches!(err, ShadeError::Field(ref m) if m.contains("height")),
+        "{err}"
+    );
 }
 
 #[test]
@@ -151,7 +240,9 @@ fn bare_canvas_is_w_times_ground() {
     // Wet: no paint, so no highlight either.
     let image = shade_cpu(&sc.field(), &sp, &ShadeSettings::default()).unwrap();
     let expect: [f64; 3] = std::array::from_fn(|c| {
-        (0..BANDS).map(|j| sp.rgb_weights[c * BANDS + j] * sp.ground[j]).sum()
+        (0..BANDS)
+            .map(|j| sp.rgb_weights[c * BANDS + j] * sp.ground[j])
+            .sum()
     });
     for px in &image.rgb {
         assert_eq!(*px, expect);
@@ -179,20 +270,32 @@ fn slopes_toward_the_light_are_brighter_and_away_darker() {
 
 #[test]
 fn specular_needs_wet_paint() {
-    let bump = |c: usize, r: usize| 3e-5 * (-(((c as f64 - 3.0).powi(2) + (r as f64 - 3.0).powi(2)) / 4.0)).exp();
+    let bump = |c: usize, r: usize| {
+        3e-5 * (-(((c as f64 - 3.0).powi(2) + (r as f64 - 3.0).powi(2)) / 4.0)).exp()
+    };
     let sc = Scene::new(7, 7, bump);
     let sp = spectra();
-    let wet = shade_cpu(&sc.field(), &sp, &ShadeSettings { wetness: 1.0, ..dry() }).unwrap();
+    let wet = shade_cpu(
+        &sc.field(),
+        &sp,
+        &ShadeSettings {
+            wetness: 1.0,
+            ..dry()
+        },
+    )
+    .unwrap();
     let dry_img = shade_cpu(&sc.field(), &sp, &dry()).unwrap();
     let f = sc.field();
     let st = ShadeSettings::default();
     for row in 0..7 {
         for col in 0..7 {
             let i = row * 7 + col;
-            let (albedo, alpha) = pixel_albedo(sc.height[i], &sc.pigment[2 * i..2 * i + 2], &sp, &st);
+            let (albedo, alpha) =
+                pixel_albedo(sc.height[i], &sc.pigment[2 * i..2 * i + 2], &sp, &st);
             let n = surface_normal(&f, &st, col, row);
             let l = st.light_direction();
-            let d = surface::diffuse_factor(n[0] * l[0] + n[1] * l[1] + n[2] * l[2], l[2], st.ambient);
+            let d =
+                surface::diffuse_factor(n[0] * l[0] + n[1] * l[1] + n[2] * l[2], l[2], st.ambient);
             // Wet: strictly more than the diffuse part, by the highlight.
             assert!(wet.rgb[i][1] > albedo[1] * d, "wet pixel {i}");
             assert!(alpha > 0.0);
@@ -206,22 +309,30 @@ fn specular_needs_wet_paint() {
             let (albedo, _) = pixel_albedo(sc.height[i], &sc.pigment[2 * i..2 * i + 2], &sp, &st0);
             let n = surface_normal(&f, &st0, col, row);
             let l = st0.light_direction();
-            let d = surface::diffuse_factor(n[0] * l[0] + n[1] * l[1] + n[2] * l[2], l[2], st0.ambient);
+            let d =
+                surface::diffuse_factor(n[0] * l[0] + n[1] * l[1] + n[2] * l[2], l[2], st0.ambient);
             assert_eq!(dry_img.rgb[i], albedo.map(|a| a * d));
         }
     }
     // Bare (h = 0), wet: no highlight, even on a weave-tilted surface.
     let bare = Scene::new(7, 7, |_, _| 0.0);
-    let st = ShadeSettings { weave_amplitude: 5e-5, ..ShadeSettings::default() };
+    let st = ShadeSettings {
+        weave_amplitude: 5e-5,
+        ..ShadeSettings::default()
+    };
     let img = shade_cpu(&bare.field(), &sp, &st).unwrap();
-    let ground: [f64; 3] =
-        std::array::from_fn(|c| (0..BANDS).map(|j| sp.rgb_weights[c * BANDS + j] * sp.ground[j]).sum());
+    let ground: [f64; 3] = std::array::from_fn(|c| {
+        (0..BANDS)
+            .map(|j| sp.rgb_weights[c * BANDS + j] * sp.ground[j])
+            .sum()
+    });
     let f = bare.field();
     for row in 0..7 {
         for col in 0..7 {
             let n = surface_normal(&f, &st, col, row);
             let l = st.light_direction();
-            let d = surface::diffuse_factor(n[0] * l[0] + n[1] * l[1] + n[2] * l[2], l[2], st.ambient);
+            let d =
+                surface::diffuse_factor(n[0] * l[0] + n[1] * l[1] + n[2] * l[2], l[2], st.ambient);
             assert_eq!(img.rgb[row * 7 + col], ground.map(|g| g * d));
         }
     }
@@ -232,7 +343,10 @@ fn weave_off_gives_flat_normals_and_on_tilts_them() {
     let sc = Scene::new(9, 9, |_, _| 1e-5);
     let f = sc.field();
     let off = ShadeSettings::default();
-    let on = ShadeSettings { weave_amplitude: 4e-5, ..off.clone() };
+    let on = ShadeSettings {
+        weave_amplitude: 4e-5,
+        ..off.clone()
+    };
     let mut tilted = 0;
     for row in 0..9 {
         for col in 0..9 {
@@ -297,7 +411,10 @@ fn bit_identical_across_thread_counts() {
         let (x, y) = (c as f64 - 18.0, r as f64 - 11.0);
         4e-4 * (-(x * x + y * y) / 60.0).exp() + 2e-5 * (c as f64 * 0.7).sin().abs()
     });
-    let st = ShadeSettings { weave_amplitude: 3e-5, ..ShadeSettings::default() };
+    let st = ShadeSettings {
+        weave_amplitude: 3e-5,
+        ..ShadeSettings::default()
+    };
     let sp = spectra();
     let run = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
@@ -307,13 +424,23 @@ fn bit_identical_across_thread_counts() {
             .install(|| shade_cpu(&sc.field(), &sp, &st).unwrap())
     };
     let (one, two) = (run(1), run(2));
-    assert!(one.rgb.iter().flatten().zip(two.rgb.iter().flatten()).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(
+        one.rgb
+            .iter()
+            .flatten()
+            .zip(two.rgb.iter().flatten())
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
     assert!(one.rgb.iter().flatten().all(|v| v.is_finite() && *v >= 0.0));
 }
 
 #[test]
 fn encoding_is_row_major_rgb() {
-    let image = LinearImage { cols: 2, rows: 1, rgb: vec![[0.0, 0.18, 1.0], [0.5, 2.0, -1.0]] };
+    let image = LinearImage {
+        cols: 2,
+        rows: 1,
+        rgb: vec![[0.0, 0.18, 1.0], [0.5, 2.0, -1.0]],
+    };
     assert_eq!(image.to_srgb8(), vec![0, 118, 255, 188, 255, 0]);
     assert_eq!(image.to_srgb16()[2], 65535);
 }

@@ -152,15 +152,24 @@ impl GpuCanvasRenderer {
                     }
                     Err(e) => tried.push(format!(
                         "{} adapter on {backends:?}: {e}",
-                        if fallback { "a fallback (software)" } else { "any" }
+                        if fallback {
+                            "a fallback (software)"
+                        } else {
+                            "any"
+                        }
                     )),
                 }
             }
             let listed = pollster::block_on(instance.enumerate_adapters(backends));
-            tried.push(format!("{} adapter(s) enumerated on {backends:?}", listed.len()));
+            tried.push(format!(
+                "{} adapter(s) enumerated on {backends:?}",
+                listed.len()
+            ));
         }
         let Some(adapter) = adapter else {
-            return Err(GpuError::NoAdapter { tried: tried.join("; ") });
+            return Err(GpuError::NoAdapter {
+                tried: tried.join("; "),
+            });
         };
         let info = adapter.get_info();
         let limits = adapter.limits();
@@ -169,7 +178,10 @@ impl GpuCanvasRenderer {
             required_limits: limits.clone(),
             ..Default::default()
         }))
-        .map_err(|e| GpuError::Device { adapter: describe(&info), reason: e.to_string() })?;
+        .map_err(|e| GpuError::Device {
+            adapter: describe(&info),
+            reason: e.to_string(),
+        })?;
 
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -218,7 +230,9 @@ impl GpuCanvasRenderer {
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Wgpu(format!("building the canvas pipeline: {e}")));
         }
-        let max_binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+        let max_binding = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
         Ok(Self {
             device,
             queue,
@@ -263,7 +277,10 @@ impl GpuCanvasRenderer {
         }
         band = band.min(self.max_groups as u64 * WORKGROUP as u64);
         let spectra = (p.pigments as u64) * (p.bands as u64) * 4;
-        if band == 0 || spectra > self.max_binding || cols.div_ceil(WORKGROUP as u64) > self.max_groups as u64 {
+        if band == 0
+            || spectra > self.max_binding
+            || cols.div_ceil(WORKGROUP as u64) > self.max_groups as u64
+        {
             return Err(GpuError::TooLarge(format!(
                 "{cols} × {rows} pixels, {} pigments × {} bands: one row or the spectra exceed \
                  the {} byte storage binding limit or {} workgroups",
@@ -312,7 +329,11 @@ impl GpuCanvasRenderer {
         let height = buffer("height", cols * (band_rows + 2).min(rows) * 4, banded);
         let pigment = buffer("pigment", cols * band_rows * npig * 4, banded);
         let out_bytes = cols * band_rows * 16;
-        let out = buffer("rgb", out_bytes, wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
+        let out = buffer(
+            "rgb",
+            out_bytes,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        );
         let staging = buffer(
             "rgb readback",
             out_bytes,
@@ -329,7 +350,10 @@ impl GpuCanvasRenderer {
             entries: &[&uniform, &height, &pigment, &k, &s, &ground, &weights, &out]
                 .iter()
                 .enumerate()
-                .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+                .map(|(i, b)| wgpu::BindGroupEntry {
+                    binding: i as u32,
+                    resource: b.as_entire_binding(),
+                })
                 .collect::<Vec<_>>(),
         });
 
@@ -342,13 +366,21 @@ impl GpuCanvasRenderer {
             uniform_data.row_base = r0 as u32;
             uniform_data.tile_rows = (r1 - r0) as u32;
             uniform_data.height_row0 = h0 as u32;
-            self.queue.write_buffer(&uniform, 0, bytemuck::bytes_of(&uniform_data));
-            self.queue.write_buffer(&height, 0, bytemuck::cast_slice(&inputs.height[h0 * cols..h1 * cols]));
+            self.queue
+                .write_buffer(&uniform, 0, bytemuck::bytes_of(&uniform_data));
+            self.queue.write_buffer(
+                &height,
+                0,
+                bytemuck::cast_slice(&inputs.height[h0 * cols..h1 * cols]),
+            );
             let conc = &inputs.pigment[r0 * cols * npig..r1 * cols * npig];
             if !conc.is_empty() {
-                self.queue.write_buffer(&pigment, 0, bytemuck::cast_slice(conc));
+                self.queue
+                    .write_buffer(&pigment, 0, bytemuck::cast_slice(conc));
             }
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("canvas") });
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("canvas"),
+            });
             {
                 let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                     label: Some("canvas shade"),
@@ -378,7 +410,9 @@ impl GpuCanvasRenderer {
                 .map_err(|e| GpuError::Readback(e.to_string()))?
                 .map_err(|e| GpuError::Readback(e.to_string()))?;
             {
-                let view = slice.get_mapped_range().map_err(|e| GpuError::Readback(e.to_string()))?;
+                let view = slice
+                    .get_mapped_range()
+                    .map_err(|e| GpuError::Readback(e.to_string()))?;
                 image.extend_from_slice(bytemuck::cast_slice::<u8, [f32; 4]>(&view));
             }
             staging.unmap();
@@ -445,7 +479,9 @@ fn check(inputs: &GpuCanvasInputs) -> Result<(), GpuError> {
         if got == want {
             Ok(())
         } else {
-            Err(GpuError::Input(format!("{name} has {got} values, expected {want}")))
+            Err(GpuError::Input(format!(
+                "{name} has {got} values, expected {want}"
+            )))
         }
     };
     shape("height", inputs.height.len(), pixels)?;
@@ -456,12 +492,22 @@ fn check(inputs: &GpuCanvasInputs) -> Result<(), GpuError> {
     shape("rgb_weights", inputs.rgb_weights.len(), 3 * bands)?;
     let [lx, ly, lz] = p.light;
     if !(lz > 0.0 && lx.is_finite() && ly.is_finite() && lz.is_finite()) {
-        return Err(GpuError::Input(format!("light must be finite with z > 0, got {:?}", p.light)));
+        return Err(GpuError::Input(format!(
+            "light must be finite with z > 0, got {:?}",
+            p.light
+        )));
     }
-    let positive = [("dx", p.dx), ("dy", p.dy), ("coverage_height", p.coverage_height), ("weave_period", p.weave_period)];
+    let positive = [
+        ("dx", p.dx),
+        ("dy", p.dy),
+        ("coverage_height", p.coverage_height),
+        ("weave_period", p.weave_period),
+    ];
     for (name, v) in positive {
         if !(v > 0.0 && v.is_finite()) {
-            return Err(GpuError::Input(format!("{name} must be positive and finite, got {v}")));
+            return Err(GpuError::Input(format!(
+                "{name} must be positive and finite, got {v}"
+            )));
         }
     }
     Ok(())
@@ -474,14 +520,25 @@ mod tests {
     #[test]
     fn uniform_matches_the_wgsl_struct() {
         // Every field of `struct Params` is a 4-byte scalar, in the order of `Uniform`.
-        let body = CANVAS_WGSL.split("struct Params {").nth(1).unwrap().split("};").next().unwrap();
+        let body = CANVAS_WGSL
+            .split("struct Params {")
+            .nth(1)
+            .unwrap()
+            .split("};")
+            .next()
+            .unwrap();
         let fields: Vec<&str> = body
             .lines()
             .filter_map(|l| l.split("//").next().unwrap().trim().strip_suffix(','))
             .collect();
         assert_eq!(fields.len() * 4, size_of::<Uniform>());
         assert_eq!(size_of::<Uniform>() % 16, 0);
-        assert!(fields.iter().all(|f| f.ends_with(": u32") || f.ends_with(": f32")), "{fields:?}");
+        assert!(
+            fields
+                .iter()
+                .all(|f| f.ends_with(": u32") || f.ends_with(": f32")),
+            "{fields:?}"
+        );
         assert_eq!(fields[0], "cols: u32");
         assert_eq!(fields[23], "weave_amplitude: f32");
         assert!(CANVAS_WGSL.contains("@compute @workgroup_size(8, 8, 1)"));
@@ -518,12 +575,24 @@ mod tests {
             rgb_weights: &[0.1; 6],
         };
         assert!(check(&ok).is_ok());
-        let err = check(&GpuCanvasInputs { rgb_weights: &[0.1; 5], ..ok }).unwrap_err();
+        let err = check(&GpuCanvasInputs {
+            rgb_weights: &[0.1; 5],
+            ..ok
+        })
+        .unwrap_err();
         assert!(err.to_string().contains("rgb_weights"), "{err}");
         let bad = GpuCanvasParams { dx: 0.0, ..params };
-        assert!(check(&GpuCanvasInputs { params: bad, ..ok }).unwrap_err().to_string().contains("dx"));
+        assert!(
+            check(&GpuCanvasInputs { params: bad, ..ok })
+                .unwrap_err()
+                .to_string()
+                .contains("dx")
+        );
         // The weave phase of the edges is reduced in f64 (to the f32 period's precision).
-        let far = uniform_of(&GpuCanvasParams { origin: [0.1 + 2e-4, -3e-4], ..params });
+        let far = uniform_of(&GpuCanvasParams {
+            origin: [0.1 + 2e-4, -3e-4],
+            ..params
+        });
         assert!((far.phase_x - 0.25).abs() < 1e-4, "{}", far.phase_x);
         assert!((far.phase_y - 0.625).abs() < 1e-4, "{}", far.phase_y);
     }
