@@ -11,8 +11,10 @@
 //! Map: [`complex`] (particles, elements, DOFs, control volumes), [`ops`] (G, G_N,
 //! transfers, assembly), [`solve`] (PCG, preconditioners, direct Cholesky), [`rheology`]
 //! (viscosity laws, presets), [`contact`] (kinematic solids, friction), [`step`] (the time
-//! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`raster`]
-//! (paint height and pigment per canvas pixel), [`verify`] (closed-form verification cases).
+//! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`pigment`]
+//! (Kubelka–Munk pigments and colour), [`raster`] (paint height and pigment per canvas
+//! pixel), [`render`] (the CPU reference canvas renderer of `docs/rendering.md`), [`verify`]
+//! (closed-form verification cases).
 //!
 //! ```
 //! use furrow_core::scene::{spec::DEMO_SCENE, Scene};
@@ -45,6 +47,7 @@ pub mod ops;
 pub mod output;
 pub mod pigment;
 pub mod raster;
+pub mod render;
 pub mod rheology;
 pub mod scene;
 pub mod solve;
