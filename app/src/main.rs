@@ -91,6 +91,10 @@ enum Command {
         /// Canvas weave amplitude (m); 0 = smooth (default).
         #[arg(long)]
         weave: Option<f64>,
+        /// σ (m) of the blur below the mesh resolution before shading (default: half the
+        /// paint spacing; 0 = none).
+        #[arg(long)]
+        smoothing: Option<f64>,
         /// VTK frames, fibers, parents and stats.jsonl into this directory.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -160,6 +164,7 @@ fn main() -> ExitCode {
             pigments,
             wetness,
             weave,
+            smoothing,
             out,
             stats,
             spacing,
@@ -191,6 +196,7 @@ fn main() -> ExitCode {
                 pigment_table: pigments.as_deref(),
                 wetness,
                 weave,
+                smoothing,
             })
         }
         Command::Verify { quick, json, case } => verify::run(quick, json, case.as_deref()),

@@ -87,6 +87,7 @@ pub struct CanvasRenderer {
     spectra: SpectralInputs,
     settings: ShadeSettings,
     gpu: Option<GpuCanvasRenderer>,
+    smoothing: f64,
     /// Figures of the last raster (volume on the grid, volume off it).
     pub last_volume: (f64, f64),
 }
@@ -107,6 +108,8 @@ pub struct RenderRequest<'a> {
     pub renderer: RendererChoice,
     /// Name of the complex's pigment channel.
     pub channel: &'a str,
+    /// σ (m) of the blur below the mesh resolution before shading (`raster::smooth`).
+    pub smoothing: f64,
     pub quiet: bool,
 }
 
@@ -121,6 +124,9 @@ impl CanvasRenderer {
             .subset(req.pigments)
             .with_context(|| format!("{}: `pigments`", req.file_name))?;
         let illuminant = Illuminant::from_name(req.illuminant)?;
+        if !(req.smoothing >= 0.0 && req.smoothing.is_finite()) {
+            bail!("--smoothing must be a length ≥ 0 in metres, got {}", req.smoothing);
+        }
         req.settings
             .validate()
             .map_err(|e| anyhow::anyhow!("shading settings: {e}"))?;
@@ -145,6 +151,7 @@ impl CanvasRenderer {
             spectra,
             settings: req.settings,
             gpu,
+            smoothing: req.smoothing,
             last_volume: (0.0, 0.0),
         })
     }
@@ -157,9 +164,10 @@ impl CanvasRenderer {
         }
     }
 
-    /// Rasterises `complex` onto the canvas grid.
+    /// Rasterises `complex` onto the canvas grid and smooths it below the mesh resolution.
     pub fn raster(&self, complex: &Complex) -> Result<CanvasRaster> {
-        Ok(rasterize(complex, Some(&self.channel), &self.grid)?)
+        let r = rasterize(complex, Some(&self.channel), &self.grid)?;
+        Ok(r.smoothed(self.smoothing))
     }
 
     /// Rasterises and shades `complex`.

@@ -56,6 +56,8 @@ pub struct ReplayArgs<'a> {
     /// Shading overrides.
     pub wetness: Option<f64>,
     pub weave: Option<f64>,
+    /// σ (m) of the blur before shading; default half the paint spacing.
+    pub smoothing: Option<f64>,
 }
 
 /// The progress bar on stderr: simulated time (µs) against the replay's end, with steps and
@@ -122,6 +124,7 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
             settings,
             renderer: args.renderer,
             channel: PIGMENT_CHANNEL,
+            smoothing: args.smoothing.unwrap_or(0.5 * replay.options.spacing),
             quiet: args.quiet,
         })?;
         Some(r)

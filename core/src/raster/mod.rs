@@ -35,7 +35,8 @@
 //!
 //! Files: [`grid`] (the pixel grid), [`canvas`] (the result), [`footprint`] (the common
 //! shape), [`tet`], [`sheet`], [`filament`], [`droplet`] (elements → footprints), [`clip`]
-//! (polygon clipping and exact integrals), [`deposit`] (footprints → pixels).
+//! (polygon clipping and exact integrals), [`deposit`] (footprints → pixels), [`smooth`]
+//! (the volume-conserving blur below the mesh resolution that shading uses).
 //!
 //! ```
 //! use std::path::Path;
@@ -68,6 +69,7 @@ pub mod filament;
 pub mod footprint;
 pub mod grid;
 pub mod sheet;
+pub mod smooth;
 pub mod tet;
 
 #[cfg(test)]

@@ -2,26 +2,7 @@
 
 use super::LinearImage;
 
-/// The sRGB transfer function after clamping to [0, 1]:
-/// `12.92 u` for u ≤ 0.0031308, else `1.055 u^(1/2.4) − 0.055`. NaN encodes as 0.
-pub fn srgb_encode(u: f64) -> f64 {
-    let u = if u.is_nan() { 0.0 } else { u.clamp(0.0, 1.0) };
-    if u <= 0.0031308 {
-        12.92 * u
-    } else {
-        1.055 * u.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-/// `round(255 · srgb(u))`.
-pub fn srgb8(u: f64) -> u8 {
-    (255.0 * srgb_encode(u)).round() as u8
-}
-
-/// `round(65535 · srgb(u))`.
-pub fn srgb16(u: f64) -> u16 {
-    (65535.0 * srgb_encode(u)).round() as u16
-}
+pub use crate::pigment::color::{quantize_8 as srgb8, quantize_16 as srgb16, srgb_encode};
 
 impl LinearImage {
     /// Interleaved 8-bit sRGB, row 0 first (`cols · rows · 3` bytes, PNG order).

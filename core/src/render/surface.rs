@@ -3,30 +3,9 @@
 
 use std::f64::consts::PI;
 
-/// `smoothstep(e0, e1, x) = t²(3 − 2t)`, `t = clamp((x − e0)/(e1 − e0), 0, 1)` (GLSL/WGSL's).
-pub fn smoothstep(e0: f64, e1: f64, x: f64) -> f64 {
-    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
-
-/// Coverage α = smoothstep(0, h_c, h) of paint of thickness `h` (§3).
-pub fn coverage(h: f64, coverage_height: f64) -> f64 {
-    smoothstep(0.0, coverage_height, h)
-}
-
-/// Saunderson's surface correction of a body reflectance `r` (§3), with the coverage already
-/// folded into `k1`, `k2` (`k1' = α k1`, `k2' = α k2`):
-/// `ρ = (1 − k1)(1 − k2) R / (1 − k2 R) + (1 − w) k1`. `k1 = k2 = 0` returns `r` exactly.
-///
-/// ```
-/// use furrow_core::render::surface::saunderson_body;
-/// assert_eq!(saunderson_body(0.37, 0.0, 0.0, 1.0), 0.37);
-/// // A dry surface scatters k1 diffusely, a wet one sends it into the highlight.
-/// assert!(saunderson_body(0.37, 0.04, 0.6, 0.0) > saunderson_body(0.37, 0.04, 0.6, 1.0));
-/// ```
-pub fn saunderson_body(r: f64, k1: f64, k2: f64, wetness: f64) -> f64 {
-    (1.0 - k1) * (1.0 - k2) * r / (1.0 - k2 * r) + (1.0 - wetness) * k1
-}
+// Coverage and the Saunderson body reflectance (§3) are the pigment module's, so the CPU
+// renderer and the pigment tests use one definition.
+pub use crate::pigment::km::{coverage, saunderson_body, smoothstep};
 
 /// Canvas weave height at (x, y) (§5):
 /// `A · max(½(1 + sin u)|cos(v/2)|, ½(1 − sin u)|sin(v/2)|)`, `u = 2πx/P`, `v = 2πy/P`.
