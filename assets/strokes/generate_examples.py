@@ -65,3 +65,24 @@ f["events"] = [
      "pigments": {"cadmium_red": 1.0}},
     samples(0.0, 0.4, lerp((0.003, 0.010), (0.017, 0.010)), ramp, tilt=(20.0, 0.0), twist=90.0)]
 json.dump(f, open("letters-drag.json", "w"), indent=1)
+
+# The embedded demo (`furrow replay` with no file): two painted shapes, an L of cadmium red
+# and a bar of ultramarine with a glob of titanium white, dragged through by one flat-brush
+# stroke and dabbed with a round brush.
+f = hdr(0.03, 0.02, ["titanium_white", "ultramarine", "cadmium_red"],
+        [{"id": "flat", "preset": "flat", "overrides": {"fibers": {"count": 40}}},
+         {"id": "round", "preset": "round"}], frame=1 / 30, seed=20150812)
+f["events"] = [
+    {"type": "place_paint", "shape": {"kind": "polygons", "thickness": 0.0004, "polygons": [
+        [[0.004, 0.004], [0.012, 0.004], [0.012, 0.007], [0.007, 0.007], [0.007, 0.016], [0.004, 0.016]]]},
+     "pigments": {"cadmium_red": 1.0}},
+    {"type": "place_paint", "shape": {"kind": "polygons", "thickness": 0.0004, "polygons": [
+        [[0.016, 0.004], [0.026, 0.004], [0.026, 0.008], [0.016, 0.008]]]},
+     "pigments": {"ultramarine": 0.8, "titanium_white": 0.2}},
+    samples(0.0, 0.45, lerp((0.003, 0.0055), (0.027, 0.0055)), ramp, tilt=(20.0, 0.0), twist=90.0),
+    {"type": "brush_change", "brush": "round"},
+    {"type": "load_brush", "pigments": {"titanium_white": 1.0}, "amount": 3e-9},
+    samples(0.6, 0.85, lerp((0.020, 0.013), (0.022, 0.0135)),
+            lambda s: min(0.8, s / 0.5) if s < 0.85 else 0.8 * (1 - s) / 0.15, tilt=(10.0, 0.0)),
+]
+json.dump(f, open("demo.json", "w"), indent=1)

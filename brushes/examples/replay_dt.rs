@@ -6,7 +6,20 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let path = std::path::Path::new(&args[1]);
     let from: f64 = args.get(2).map_or(0.0, |s| s.parse().unwrap());
-    let mut r = replay::load(path, ReplayOptions::default()).expect("loads");
+    let mut options = ReplayOptions::default();
+    if let Ok(v) = std::env::var("SPACING") {
+        options.spacing = v.parse().unwrap();
+    }
+    if let Ok(v) = std::env::var("DRAG") {
+        options.implicit_drag = v.parse().unwrap();
+    }
+    let mut r = replay::load(path, options).expect("loads");
+    if std::env::var("NO_REUSE").is_ok() {
+        r.sim.settings.preconditioner_reuse = 0;
+    }
+    if std::env::var("DIRECT").is_ok() {
+        r.sim.settings.solver_path = furrow_core::step::SolverPath::Direct;
+    }
     let end = r.duration();
     let mut n = 0usize;
     while r.time() < end {
@@ -25,7 +38,7 @@ fn main() {
             }
         };
         n += 1;
-        if r.time() >= from && n % 10 == 0 {
+        if r.time() >= from && (n % 10 == 0 || std::env::var("EVERY").is_ok()) {
             println!(
                 "t {:.5} dt {:.2e} cfl {:.2e} brush {:.2e} vmax {:.3} (particle {imax} at z {:.2e}, codim {}) hmin {:.2e}",
                 r.time(), dt, cfl, brush, vmax, z, codim, hmin

@@ -47,8 +47,9 @@ pub struct ReplayOptions {
     /// flat brush crossed the globs with a 50 µm band).
     pub ib_band: Option<f64>,
     /// κΔt of the implicit fiber drag ([`furrow_core::immersed::ImmersedSettings::implicit_drag`]).
-    /// Default 20: without it the viscosity of thick paint smooths the fibers' explicit push
-    /// away and a brush barely carries pigment.
+    /// Default 5: without it the viscosity of thick paint smooths the fibers' explicit push
+    /// away and a brush barely carries pigment; at 20 a round brush pressed into a dab
+    /// (`assets/strokes/round-dab.json`) blew up at t = 0.2 s, at 2 and 5 it runs through.
     pub implicit_drag: f64,
     /// Directory relative paths in the file (mask images) are resolved against.
     pub base_dir: PathBuf,
@@ -60,7 +61,7 @@ impl Default for ReplayOptions {
             spacing: 5e-4,
             rupture_thickness: 2e-6,
             ib_band: None,
-            implicit_drag: 20.0,
+            implicit_drag: 5.0,
             base_dir: PathBuf::from("."),
         }
     }

@@ -565,13 +565,10 @@ impl Simulation {
     pub fn cfl_dt(&self) -> f64 {
         let p = &self.complex.particles;
         let smallest_scale = || p.length_scale.iter().copied().fold(f64::INFINITY, f64::min);
-        let hmin = match &self.settings.remesh {
-            Some(r) if !p.is_empty() => r.c_coll * smallest_scale(),
-            _ => self
-                .complex
-                .min_edge_length()
-                .unwrap_or_else(smallest_scale),
-        };
+        let hmin = self
+            .complex
+            .min_edge_length()
+            .unwrap_or_else(smallest_scale);
         let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
         let mut dt = if vmax > 0.0 && hmin.is_finite() {
             (self.settings.cfl * hmin / vmax).min(self.settings.max_dt)

@@ -19,6 +19,13 @@ enum Kind<'a> {
 /// A solver bound to one matrix for one stage; solves any number of right-hand sides.
 pub struct Solver<'a> {
     kind: Kind<'a>,
+    /// The matrix and settings, to rebuild a fresh preconditioner when a reused one fails.
+    a: &'a SymmetricCsr,
+    settings: crate::solve::SolveSettings,
+    /// Whether the preconditioner was reused from an earlier step's matrix.
+    reused: bool,
+    /// A preconditioner built fresh after a reused one failed, for the stage's cache.
+    rebuilt: Option<crate::solve::SharedPreconditioner>,
     stage: &'static str,
     step: u64,
     time: f64,
@@ -42,10 +49,11 @@ impl<'a> Solver<'a> {
             stage,
             cause,
         };
+        let mut settings = sim.settings.solver;
+        settings.absolute_tolerance = settings.absolute_tolerance.max(absolute_tolerance);
+        let mut reused = false;
         let kind = match sim.settings.solver_path {
             SolverPath::Iterative => {
-                let mut settings = sim.settings.solver;
-                settings.absolute_tolerance = settings.absolute_tolerance.max(absolute_tolerance);
                 let reuse = sim.settings.preconditioner_reuse;
                 let cached = sim.precond_cache.iter().position(|c| c.0 == stage);
                 let pcg = match cached {
@@ -53,6 +61,7 @@ impl<'a> Solver<'a> {
                         if sim.precond_cache[k].2 < reuse && sim.precond_cache[k].1.matches(a) =>
                     {
                         sim.precond_cache[k].2 += 1;
+                        reused = true;
                         PcgSolver::with_shared(a, settings, &sim.precond_cache[k].1).map_err(err)?
                     }
                     _ => {
@@ -80,18 +89,40 @@ impl<'a> Solver<'a> {
         };
         Ok(Solver {
             kind,
+            a,
+            settings,
+            reused,
+            rebuilt: None,
             stage,
             step,
             time,
         })
     }
 
-    /// Solves `A x = b`, warm-started from the `x` passed in (iterative path).
+    /// Solves `A x = b`, warm-started from the `x` passed in (iterative path). A solve that
+    /// fails with a preconditioner reused from an earlier step is retried once, from the
+    /// same start, with one built for this matrix (the pattern matched but the values had
+    /// moved too far: measured, a brush pressing a dab made the pressure CG diverge to a
+    /// residual of 3e4 with the stale one and converge with a fresh one).
     pub fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveReport, StepError> {
-        let r = match &self.kind {
+        let start = self.reused.then(|| x.to_vec());
+        let mut r = match &self.kind {
             Kind::Iterative(s) => s.solve(b, x),
             Kind::Direct(d) => d.solve(b, x),
         };
+        if let (Err(_), Some(start)) = (&r, start) {
+            let fresh = PcgSolver::new(self.a, self.settings).map_err(|cause| StepError::Solve {
+                step: self.step,
+                time: self.time,
+                stage: self.stage,
+                cause,
+            })?;
+            x.copy_from_slice(&start);
+            r = fresh.solve(b, x);
+            self.rebuilt = Some(fresh.share());
+            self.kind = Kind::Iterative(fresh);
+            self.reused = false;
+        }
         r.map_err(|cause| StepError::Solve {
             step: self.step,
             time: self.time,
@@ -110,6 +141,11 @@ impl<'a> Solver<'a> {
 
     /// Returns a direct factorization to the cache for reuse next step.
     pub fn finish(self, sim: &mut Simulation) {
+        if let Some(p) = self.rebuilt
+            && let Some(k) = sim.precond_cache.iter().position(|c| c.0 == self.stage)
+        {
+            sim.precond_cache[k] = (self.stage, p, 0);
+        }
         if let Kind::Direct(d) = self.kind {
             sim.direct.solvers.push((self.stage, d));
         }

@@ -31,7 +31,7 @@ fn every_example_round_trips() {
 
 #[test]
 fn the_demo_example_has_the_documented_timeline() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/strokes/demo.json");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/strokes/studio.json");
     let file = StrokeFile::load(path).unwrap();
     assert_eq!(file.duration(), 2.1);
     let tl = file.timeline().unwrap();
