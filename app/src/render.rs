@@ -64,9 +64,7 @@ pub fn image_size(
             }
             let (w, h) = (canvas[0] * 1e3 * s, canvas[1] * 1e3 * s);
             if w > MAX_SIDE as f64 || h > MAX_SIDE as f64 {
-                bail!(
-                    "--scale {s} gives a {w:.0} × {h:.0} image; the largest side is {MAX_SIDE}"
-                );
+                bail!("--scale {s} gives a {w:.0} × {h:.0} image; the largest side is {MAX_SIDE}");
             }
             Ok((from(w), from(h)))
         }
@@ -125,12 +123,22 @@ impl CanvasRenderer {
             .with_context(|| format!("{}: `pigments`", req.file_name))?;
         let illuminant = Illuminant::from_name(req.illuminant)?;
         if !(req.smoothing >= 0.0 && req.smoothing.is_finite()) {
-            bail!("--smoothing must be a length ≥ 0 in metres, got {}", req.smoothing);
+            bail!(
+                "--smoothing must be a length ≥ 0 in metres, got {}",
+                req.smoothing
+            );
         }
         req.settings
             .validate()
             .map_err(|e| anyhow::anyhow!("shading settings: {e}"))?;
-        let grid = RasterGrid::covering(0.0, 0.0, req.canvas[0], req.canvas[1], req.size.0, req.size.1)?;
+        let grid = RasterGrid::covering(
+            0.0,
+            0.0,
+            req.canvas[0],
+            req.canvas[1],
+            req.size.0,
+            req.size.1,
+        )?;
         let spectra = spectral_inputs(&set, illuminant);
         let gpu = match req.renderer {
             RendererChoice::Cpu => None,
@@ -223,7 +231,12 @@ impl CanvasRenderer {
                     weave_amplitude: s.weave_amplitude as f32,
                 };
                 let (height, pigment) = (f32s(&raster.height), f32s(&raster.pigment));
-                let (k, sc, ground, w) = (f32s(&sp.k), f32s(&sp.s), f32s(&sp.ground), f32s(&sp.rgb_weights));
+                let (k, sc, ground, w) = (
+                    f32s(&sp.k),
+                    f32s(&sp.s),
+                    f32s(&sp.ground),
+                    f32s(&sp.rgb_weights),
+                );
                 let out = gpu.render(&GpuCanvasInputs {
                     params,
                     height: &height,
@@ -236,7 +249,10 @@ impl CanvasRenderer {
                 Ok(Image {
                     cols,
                     rows,
-                    rgb: out.iter().map(|p| [p[0] as f64, p[1] as f64, p[2] as f64]).collect(),
+                    rgb: out
+                        .iter()
+                        .map(|p| [p[0] as f64, p[1] as f64, p[2] as f64])
+                        .collect(),
                 })
             }
         }
@@ -270,7 +286,11 @@ pub fn encode_png(image: &Image, sixteen: bool) -> Result<Vec<u8>> {
             .context("image buffer size")?;
         buf.write_with_encoder(encoder)?;
     } else {
-        let data: Vec<u8> = image.rgb.iter().flat_map(|p| p.map(color::quantize_8)).collect();
+        let data: Vec<u8> = image
+            .rgb
+            .iter()
+            .flat_map(|p| p.map(color::quantize_8))
+            .collect();
         let buf = image::RgbImage::from_raw(w, h, data).context("image buffer size")?;
         buf.write_with_encoder(encoder)?;
     }

@@ -68,10 +68,8 @@ fn progress_bar(end: f64, quiet: bool) -> ProgressBar {
     }
     let bar = ProgressBar::with_draw_target(Some((end * 1e6) as u64), ProgressDrawTarget::stderr());
     bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:32} {prefix}  {msg}  ETA {eta}",
-        )
-        .expect("a valid template"),
+        ProgressStyle::with_template("{bar:32} {prefix}  {msg}  ETA {eta}")
+            .expect("a valid template"),
     );
     bar
 }
@@ -135,7 +133,11 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
         if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty())
             && !dir.is_dir()
         {
-            anyhow::bail!("cannot write {}: directory {} does not exist", p.display(), dir.display());
+            anyhow::bail!(
+                "cannot write {}: directory {} does not exist",
+                p.display(),
+                dir.display()
+            );
         }
     }
     if let Some(dir) = args.png_frames {
@@ -189,16 +191,21 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
         end,
         replay.file.brushes.len(),
         last.paint.particles,
-        renderer
-            .as_ref()
-            .map_or(String::new(), |r| format!(", images by {}", r.renderer_name()))
+        renderer.as_ref().map_or(String::new(), |r| format!(
+            ", images by {}",
+            r.renderer_name()
+        ))
     ));
     let mut png_frame = |replay: &Replay, frame: usize| -> Result<()> {
         if let (Some(dir), Some(r)) = (args.png_frames, renderer.as_mut())
-            && frame % args.every == 0
+            && frame.is_multiple_of(args.every)
         {
             let image = r.render(&replay.sim.complex)?;
-            render::write_png(&dir.join(format!("frame_{frame:05}.png")), &image, args.sixteen)?;
+            render::write_png(
+                &dir.join(format!("frame_{frame:05}.png")),
+                &image,
+                args.sixteen,
+            )?;
         }
         Ok(())
     };
@@ -220,7 +227,6 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
         ));
     }
     bar.finish_and_clear();
-    drop(png_frame);
     if let (Some(path), Some(r)) = (args.image, renderer.as_mut()) {
         let image = r.render(&replay.sim.complex)?;
         render::write_png(path, &image, args.sixteen)?;

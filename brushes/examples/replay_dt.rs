@@ -25,7 +25,11 @@ fn main() {
     while r.time() < end {
         let sim = &r.sim;
         let p = &sim.complex.particles;
-        let (imax, vmax) = p.v.iter().enumerate().map(|(i, v)| (i, v.length())).fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        let (imax, vmax) =
+            p.v.iter()
+                .enumerate()
+                .map(|(i, v)| (i, v.length()))
+                .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
         let hmin = sim.complex.min_edge_length().unwrap_or(f64::NAN);
         let (z, codim) = (p.x[imax].z, sim.topology().incidence.codimension(imax));
         let cfl = sim.cfl_dt();
@@ -41,7 +45,14 @@ fn main() {
         if r.time() >= from && (n % 10 == 0 || std::env::var("EVERY").is_ok()) {
             println!(
                 "t {:.5} dt {:.2e} cfl {:.2e} brush {:.2e} vmax {:.3} (particle {imax} at z {:.2e}, codim {}) hmin {:.2e}",
-                r.time(), dt, cfl, brush, vmax, z, codim, hmin
+                r.time(),
+                dt,
+                cfl,
+                brush,
+                vmax,
+                z,
+                codim,
+                hmin
             );
         }
     }

@@ -34,15 +34,45 @@ const COARSE: &[&str] = &["--spacing", "0.001"];
 
 const CASES: &[Case] = &[
     // A single flat-brush stroke of loaded cadmium red on bare canvas.
-    Case { name: "flat-stroke", strokes: "assets/strokes/flat-stroke.json", args: COARSE, mean: 0.01, p99: 0.1 },
+    Case {
+        name: "flat-stroke",
+        strokes: "assets/strokes/flat-stroke.json",
+        args: COARSE,
+        mean: 0.01,
+        p99: 0.1,
+    },
     // A round-brush dab of ultramarine, pressed with a pressure ramp and lifted.
-    Case { name: "round-dab", strokes: "assets/strokes/round-dab.json", args: COARSE, mean: 0.01, p99: 0.1 },
+    Case {
+        name: "round-dab",
+        strokes: "assets/strokes/round-dab.json",
+        args: COARSE,
+        mean: 0.01,
+        p99: 0.1,
+    },
     // Two pigments (cadmium yellow, ultramarine) mixed by a zigzag of a round brush.
-    Case { name: "two-pigment-mix", strokes: "assets/strokes/two-pigment-mix.json", args: COARSE, mean: 0.01, p99: 0.1 },
+    Case {
+        name: "two-pigment-mix",
+        strokes: "assets/strokes/two-pigment-mix.json",
+        args: COARSE,
+        mean: 0.01,
+        p99: 0.1,
+    },
     // Paper Figure 8: two globs dragged through by a flat brush.
-    Case { name: "glob-drag", strokes: "assets/strokes/glob-drag.json", args: COARSE, mean: 0.01, p99: 0.1 },
+    Case {
+        name: "glob-drag",
+        strokes: "assets/strokes/glob-drag.json",
+        args: COARSE,
+        mean: 0.01,
+        p99: 0.1,
+    },
     // Paper Figure 11: a painted letter A dragged through by a flat brush.
-    Case { name: "letters-drag", strokes: "assets/strokes/letters-drag.json", args: COARSE, mean: 0.01, p99: 0.1 },
+    Case {
+        name: "letters-drag",
+        strokes: "assets/strokes/letters-drag.json",
+        args: COARSE,
+        mean: 0.01,
+        p99: 0.1,
+    },
     // The embedded demo (two painted shapes, a flat-brush drag, a round-brush dab), dry paint
     // on a woven canvas, at the default spacing.
     Case {
@@ -97,15 +127,26 @@ fn run_case(case: &Case) {
         std::fs::create_dir_all(&out).expect("create tests/golden/out");
         let a = out.join(format!("{}.actual.png", case.name));
         std::fs::copy(&actual, &a).expect("keep the actual image");
-        format!("golden {}: {why}; actual image written to {}", case.name, a.display())
+        format!(
+            "golden {}: {why}; actual image written to {}",
+            case.name,
+            a.display()
+        )
     };
-    assert!((aw, ah) == (w, h), "{}", keep_actual(&format!("size {aw}×{ah}, golden {w}×{h}")));
+    assert!(
+        (aw, ah) == (w, h),
+        "{}",
+        keep_actual(&format!("size {aw}×{ah}, golden {w}×{h}"))
+    );
     let reference = nv_flip::FlipImageRgb8::with_data(w, h, &want);
     let test = nv_flip::FlipImageRgb8::with_data(w, h, &got);
     let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
     let mut pool = nv_flip::FlipPool::from_image(&error);
     let (mean, p99) = (pool.mean(), pool.get_percentile(0.99, false));
-    eprintln!("golden {}: FLIP mean {mean:.5} (≤ {}), p99 {p99:.5} (≤ {})", case.name, case.mean, case.p99);
+    eprintln!(
+        "golden {}: FLIP mean {mean:.5} (≤ {}), p99 {p99:.5} (≤ {})",
+        case.name, case.mean, case.p99
+    );
     if mean > case.mean || p99 > case.p99 {
         let msg = keep_actual(&format!(
             "FLIP mean {mean:.5} (threshold {}), p99 {p99:.5} (threshold {})",
@@ -171,6 +212,12 @@ fn replay_png_is_byte_identical_across_runs_and_thread_counts() {
         furrow_in(tmp.path(), &args, &[("RAYON_NUM_THREADS", threads)]).assert_success();
         images.push(std::fs::read(&png).expect("read the PNG"));
     }
-    assert!(images[0] == images[1], "1 and 2 threads gave different PNG bytes");
-    assert!(images[1] == images[2], "two runs with 2 threads gave different PNG bytes");
+    assert!(
+        images[0] == images[1],
+        "1 and 2 threads gave different PNG bytes"
+    );
+    assert!(
+        images[1] == images[2],
+        "two runs with 2 threads gave different PNG bytes"
+    );
 }

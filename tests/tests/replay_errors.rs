@@ -170,3 +170,46 @@ fn bad_paint_shape_later_in_the_file_is_caught_before_anything_is_written() {
         &["events[2].shape", "missing.png"],
     );
 }
+
+/// Issue 5: image requests are checked before the simulation runs: a pigment the shipped set
+/// does not have, an unknown illuminant, a bad size each exit non-zero naming the fault and
+/// write no image.
+#[test]
+fn bad_image_requests_are_refused_before_anything_is_written() {
+    let cases: [(&str, &str, &[&str], &[&str]); 3] = [
+        (
+            "pigment",
+            &GOOD.replace("\"ultramarine\"", "\"unobtainium\""),
+            &[],
+            &["pigments", "unobtainium"],
+        ),
+        ("illuminant", GOOD, &["--illuminant", "f7"], &["f7", "d65"]),
+        ("size", GOOD, &["--width", "0"], &["--width"]),
+    ];
+    for (name, text, extra, needles) in cases {
+        let tmp = TempDir::new(&format!("replay-image-{name}"));
+        let file = tmp.write("strokes.json", text);
+        let png = tmp.join("canvas.png");
+        let mut args = vec![
+            "replay",
+            file.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--renderer",
+            "cpu",
+        ];
+        args.extend_from_slice(extra);
+        let run = furrow_in(tmp.path(), &args, &[]);
+        run.assert_failure();
+        run.assert_stderr_contains(needles);
+        assert!(
+            !png.exists(),
+            "{name}: a refused request wrote the image: {run}"
+        );
+        assert_eq!(
+            dir_entries(tmp.path()),
+            vec!["strokes.json".to_string()],
+            "{name}: {run}"
+        );
+    }
+}

@@ -255,7 +255,10 @@ mod tests {
         let fast = corrected_velocity(&c, sp, y, x, DVec3::ZERO, 1e-6, &s).z;
         assert_eq!(slow, fast);
         // A fiber at rest pushes out at (r − d)/(r / 1 cm/s).
-        assert!((slow - (1e-4 - 4e-5) / (1e-4 / PUSH_OUT_FLOOR)).abs() < 1e-15, "{slow}");
+        assert!(
+            (slow - (1e-4 - 4e-5) / (1e-4 / PUSH_OUT_FLOOR)).abs() < 1e-15,
+            "{slow}"
+        );
     }
 
     #[test]
@@ -279,7 +282,15 @@ mod tests {
         }];
         let mut drag = Vec::new();
         let rep = apply_ib_forces(
-            &x, &mut v, &[1.0], &mut contact, &caps, &grid, &s, 1e-3, &mut drag,
+            &x,
+            &mut v,
+            &[1.0],
+            &mut contact,
+            &caps,
+            &grid,
+            &s,
+            1e-3,
+            &mut drag,
         );
         assert_eq!(rep.touched, 1);
         assert!(v[0].z >= 0.0, "{}", v[0]);

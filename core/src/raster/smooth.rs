@@ -130,18 +130,30 @@ mod tests {
     use super::*;
 
     fn raster(cols: usize, rows: usize) -> CanvasRaster {
-        let grid = RasterGrid::covering(0.0, 0.0, cols as f64 * 1e-4, rows as f64 * 1e-4, cols, rows)
-            .unwrap();
+        let grid =
+            RasterGrid::covering(0.0, 0.0, cols as f64 * 1e-4, rows as f64 * 1e-4, cols, rows)
+                .unwrap();
         let n = cols * rows;
         // A lumpy field with two pigments, paint touching the borders.
         let height: Vec<f64> = (0..n)
             .map(|i| {
                 let (c, r) = ((i % cols) as f64, (i / cols) as f64);
-                if (c + r) as usize % 7 == 0 { 0.0 } else { 1e-4 * (1.0 + (0.3 * c).sin() * (0.2 * r).cos()) }
+                if (c + r) as usize % 7 == 0 {
+                    0.0
+                } else {
+                    1e-4 * (1.0 + (0.3 * c).sin() * (0.2 * r).cos())
+                }
             })
             .collect();
         let pigment: Vec<f64> = (0..n).flat_map(|i| [(i % 3) as f64, 1.0]).collect();
-        CanvasRaster { grid, height, pigment_width: 2, pigment, volume_outside: 0.0, paint_volume: 0.0 }
+        CanvasRaster {
+            grid,
+            height,
+            pigment_width: 2,
+            pigment,
+            volume_outside: 0.0,
+            paint_volume: 0.0,
+        }
     }
 
     #[test]
@@ -152,12 +164,18 @@ mod tests {
         assert!((s.total_volume() - v0).abs() < 1e-13 * v0);
         for k in 0..2 {
             let pv = |x: &CanvasRaster| -> f64 {
-                (0..x.height.len()).map(|i| x.height[i] * x.pigment[i * 2 + k]).sum()
+                (0..x.height.len())
+                    .map(|i| x.height[i] * x.pigment[i * 2 + k])
+                    .sum()
             };
             assert!((pv(&s) - pv(&r)).abs() < 1e-13 * pv(&r));
         }
         // A uniform concentration stays uniform where there is paint.
-        assert!(s.pigment.chunks(2).all(|c| c[1] == 0.0 || (c[1] - 1.0).abs() < 1e-12));
+        assert!(
+            s.pigment
+                .chunks(2)
+                .all(|c| c[1] == 0.0 || (c[1] - 1.0).abs() < 1e-12)
+        );
     }
 
     #[test]

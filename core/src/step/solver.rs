@@ -111,12 +111,13 @@ impl<'a> Solver<'a> {
             Kind::Direct(d) => d.solve(b, x),
         };
         if let (Err(_), Some(start)) = (&r, start) {
-            let fresh = PcgSolver::new(self.a, self.settings).map_err(|cause| StepError::Solve {
-                step: self.step,
-                time: self.time,
-                stage: self.stage,
-                cause,
-            })?;
+            let fresh =
+                PcgSolver::new(self.a, self.settings).map_err(|cause| StepError::Solve {
+                    step: self.step,
+                    time: self.time,
+                    stage: self.stage,
+                    cause,
+                })?;
             x.copy_from_slice(&start);
             r = fresh.solve(b, x);
             self.rebuilt = Some(fresh.share());

@@ -155,6 +155,9 @@ fn every_valid_file_satisfies_the_schema() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/strokes");
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "json") {
+            continue; // generate_examples.py
+        }
         let doc: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         valid(&doc).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     }
