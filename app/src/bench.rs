@@ -77,12 +77,92 @@ struct StageRow {
     share: f64,
 }
 
+#[derive(Serialize)]
+struct ReplayRow {
+    /// "simulation" or "render cpu"/"render gpu (adapter)".
+    part: String,
+    /// Simulation steps per second of wall time (simulation rows).
+    steps_per_second: Option<f64>,
+    steps: Option<u64>,
+    /// Milliseconds per image, raster + smoothing + shading (render rows).
+    milliseconds: Option<f64>,
+    size: String,
+    seconds: f64,
+}
+
 #[derive(Serialize, Default)]
 struct Report {
     machine: String,
     work_precision: Vec<WorkPrecisionRow>,
     solvers: Vec<SolverRow>,
     stages: Vec<StageRow>,
+    replay: Vec<ReplayRow>,
+}
+
+/// Replay throughput of the embedded demo: simulation steps/s over the whole file, then the
+/// final canvas rendered at 1024² by each renderer (median of REPEATS renders; the GPU row
+/// only where an adapter is found).
+fn replay_throughput(out: &mut Vec<ReplayRow>) -> Result<()> {
+    use crate::render::{CanvasRenderer, RenderRequest, RendererChoice};
+    use furrow_brushes::replay::{Replay, ReplayOptions, setup::PIGMENT_CHANNEL};
+    use furrow_brushes::stroke::StrokeFile;
+
+    let name = "<embedded demo>";
+    let file = StrokeFile::parse(crate::replay::DEMO_STROKES, name)?;
+    let mut replay = Replay::new(file, name, ReplayOptions::default())?;
+    let end = replay.duration();
+    let t0 = Instant::now();
+    replay.sim.evaluate_rheology()?;
+    replay.advance_to(end)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let steps = replay.sim.step_index;
+    out.push(ReplayRow {
+        part: "simulation (demo, 0.5 mm)".into(),
+        steps_per_second: Some(steps as f64 / seconds),
+        steps: Some(steps),
+        milliseconds: None,
+        size: format!("{} particles", replay.sim.complex.particles.len()),
+        seconds,
+    });
+    for choice in [RendererChoice::Cpu, RendererChoice::Gpu] {
+        let request = RenderRequest {
+            pigments: &replay.file.pigments,
+            file_name: name,
+            canvas: [replay.file.canvas.width, replay.file.canvas.height],
+            size: (1024, 1024),
+            pigment_table: None,
+            illuminant: "d65",
+            settings: furrow_core::render::ShadeSettings::default(),
+            renderer: choice,
+            channel: PIGMENT_CHANNEL,
+            smoothing: 0.5 * replay.options.spacing,
+            quiet: true,
+        };
+        let mut renderer = match CanvasRenderer::new(request) {
+            Ok(r) => r,
+            Err(e) if choice == RendererChoice::Gpu => {
+                eprintln!("bench: no GPU row ({e})");
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        let mut times = Vec::new();
+        for _ in 0..REPEATS {
+            let t = Instant::now();
+            renderer.render(&replay.sim.complex)?;
+            times.push(t.elapsed().as_secs_f64());
+        }
+        let ms = 1e3 * median(times.clone());
+        out.push(ReplayRow {
+            part: format!("render {}", renderer.renderer_name()),
+            steps_per_second: None,
+            steps: None,
+            milliseconds: Some(ms),
+            size: "1024×1024".into(),
+            seconds: times.iter().sum(),
+        });
+    }
+    Ok(())
 }
 
 fn machine() -> String {
@@ -374,8 +454,10 @@ fn pour_stages(quick: bool, out: &mut Vec<StageRow>) -> Result<()> {
 /// Runs the benchmarks.
 pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
     if let Some(o) = only {
-        if !["work-precision", "solvers", "stages"].contains(&o) {
-            anyhow::bail!("--only must be 'work-precision', 'solvers' or 'stages', got '{o}'");
+        if !["work-precision", "solvers", "stages", "replay"].contains(&o) {
+            anyhow::bail!(
+                "--only must be 'work-precision', 'solvers', 'stages' or 'replay', got '{o}'"
+            );
         }
     }
     let want = |part: &str| only.is_none_or(|o| o == part);
@@ -392,6 +474,9 @@ pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
     }
     if want("solvers") {
         solvers(quick, &mut report.solvers, &mut report.stages)?;
+    }
+    if want("replay") {
+        replay_throughput(&mut report.replay)?;
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -444,6 +529,22 @@ pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
                 r.matvec_equivalents_per_solve,
                 r.relative_residual,
                 r.stage_seconds
+            );
+        }
+        println!();
+    }
+    if !report.replay.is_empty() {
+        println!("## Replay throughput (embedded demo)\n");
+        println!("| part | size | steps/s | ms per image | seconds |");
+        println!("|---|---|---|---|---|");
+        for r in &report.replay {
+            println!(
+                "| {} | {} | {} | {} | {:.2} |",
+                r.part,
+                r.size,
+                r.steps_per_second.map_or("—".into(), |v| format!("{v:.1} ({} steps)", r.steps.unwrap_or(0))),
+                r.milliseconds.map_or("—".into(), |v| format!("{v:.0}")),
+                r.seconds
             );
         }
         println!();

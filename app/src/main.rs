@@ -134,7 +134,7 @@ enum Command {
         /// Smaller sizes (for a quick look; figures in docs/bench.md use the full run).
         #[arg(long)]
         quick: bool,
-        /// Only this part: "work-precision", "solvers" or "stages".
+        /// Only this part: "work-precision", "solvers", "stages" or "replay".
         #[arg(long)]
         only: Option<String>,
     },
