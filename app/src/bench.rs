@@ -542,7 +542,10 @@ pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
                 "| {} | {} | {} | {} | {:.2} |",
                 r.part,
                 r.size,
-                r.steps_per_second.map_or("—".into(), |v| format!("{v:.1} ({} steps)", r.steps.unwrap_or(0))),
+                r.steps_per_second.map_or("—".into(), |v| format!(
+                    "{v:.1} ({} steps)",
+                    r.steps.unwrap_or(0)
+                )),
                 r.milliseconds.map_or("—".into(), |v| format!("{v:.0}")),
                 r.seconds
             );

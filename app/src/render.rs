@@ -26,7 +26,8 @@ pub const MAX_SIDE: usize = 16384;
 /// Which renderer shades the image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum RendererChoice {
-    /// The GPU when an adapter is found, else the CPU (said on stderr).
+    /// A hardware GPU when one is found, else the CPU reference (a software adapter such
+    /// as lavapipe is no faster than it; said on stderr).
     Auto,
     /// The CPU reference (deterministic, bit-identical for any thread count).
     Cpu,
@@ -144,7 +145,16 @@ impl CanvasRenderer {
             RendererChoice::Cpu => None,
             RendererChoice::Gpu => Some(GpuCanvasRenderer::new()?),
             RendererChoice::Auto => match GpuCanvasRenderer::new() {
-                Ok(g) => Some(g),
+                Ok(g) if !g.is_software() => Some(g),
+                Ok(g) => {
+                    if !req.quiet {
+                        eprintln!(
+                            "furrow: rendering on the CPU (the only adapter, {}, is software)",
+                            g.adapter()
+                        );
+                    }
+                    None
+                }
                 Err(e) => {
                     if !req.quiet {
                         eprintln!("furrow: rendering on the CPU ({e})");

@@ -249,6 +249,12 @@ impl GpuCanvasRenderer {
         describe(&self.info)
     }
 
+    /// Whether the adapter is a software rasteriser on the CPU (lavapipe, WARP, SwiftShader):
+    /// correct, but no faster than the CPU reference renderer.
+    pub fn is_software(&self) -> bool {
+        self.info.device_type == wgpu::DeviceType::Cpu
+    }
+
     /// Caps the storage bindings at `bytes` (at most the device's limit), so images are
     /// shaded in smaller row bands; for testing the banding.
     pub fn with_max_binding_bytes(mut self, bytes: u64) -> Self {
