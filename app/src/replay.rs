@@ -212,12 +212,10 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
     png_frame(&replay, 0)?;
     for frame in 1..=n_frames {
         let t = (frame as f64 * interval).min(end);
-        while replay.time() < t * (1.0 - 1e-12) {
-            let left = t - replay.time();
-            replay.step(left)?;
-            bar.set_position((replay.time() * 1e6) as u64);
-            bar.set_prefix(format!("t = {:.4}/{end:.3} s", replay.time()));
-        }
+        replay.advance_to_with(t, |r| {
+            bar.set_position((r.time() * 1e6) as u64);
+            bar.set_prefix(format!("t = {:.4}/{end:.3} s", r.time()));
+        })?;
         last = emit(&mut replay, frame)?;
         png_frame(&replay, frame)?;
         let p = &last.paint;

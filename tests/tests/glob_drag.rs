@@ -15,7 +15,11 @@ fn pigment_centroids_x(vtk: &furrow_tests::Vtk) -> [f64; 2] {
     [0, 1].map(|k| {
         let c = vtk.scalar(&format!("pigment_{k}"));
         let w: f64 = c.iter().sum();
-        c.iter().zip(&vtk.points).map(|(c, p)| c * p[0]).sum::<f64>() / w
+        c.iter()
+            .zip(&vtk.points)
+            .map(|(c, p)| c * p[0])
+            .sum::<f64>()
+            / w
     })
 }
 
@@ -39,18 +43,32 @@ fn glob_drag_turns_tets_into_sheets_and_filaments_and_carries_both_pigments() {
     assert!(max("triangles") >= 1, "no frame has triangles");
     assert!(max("segments") >= 1, "no frame has segments");
     let last = stats.last().unwrap();
-    assert!(last.num("mass_error").abs() <= 1e-12, "mass error {}", last.num("mass_error"));
+    assert!(
+        last.num("mass_error").abs() <= 1e-12,
+        "mass error {}",
+        last.num("mass_error")
+    );
     let drift = (last.num("volume") - last.num("mass_volume")) / last.num("mass_volume");
     assert!(drift.abs() <= 5e-3, "volume drift {drift}");
     let frame = |k: usize| {
         let p = out.join(format!("frame_{k:05}.vtk"));
-        parse_vtk(&std::fs::read_to_string(&p).unwrap(), &p.display().to_string())
+        parse_vtk(
+            &std::fs::read_to_string(&p).unwrap(),
+            &p.display().to_string(),
+        )
     };
     let before = pigment_centroids_x(&frame(0));
     let after = pigment_centroids_x(&frame(stats.len() - 1));
     for k in 0..2 {
         let moved = after[k] - before[k];
-        eprintln!("pigment {k}: centroid moved {:.2} mm along the stroke", moved * 1e3);
-        assert!(moved >= 3e-3, "pigment {k} carried only {:.2} mm", moved * 1e3);
+        eprintln!(
+            "pigment {k}: centroid moved {:.2} mm along the stroke",
+            moved * 1e3
+        );
+        assert!(
+            moved >= 3e-3,
+            "pigment {k} carried only {:.2} mm",
+            moved * 1e3
+        );
     }
 }

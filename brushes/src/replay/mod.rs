@@ -278,9 +278,19 @@ impl Replay {
 
     /// Runs to time `t` (s).
     pub fn advance_to(&mut self, t: f64) -> Result<(), ReplayError> {
+        self.advance_to_with(t, |_| {})
+    }
+
+    /// Runs to time `t` (s), calling `after_step` after every step (progress reporting).
+    pub fn advance_to_with(
+        &mut self,
+        t: f64,
+        mut after_step: impl FnMut(&Replay),
+    ) -> Result<(), ReplayError> {
         while self.sim.time < t * (1.0 - 1e-12) {
             let left = t - self.sim.time;
             self.step(left)?;
+            after_step(self);
         }
         Ok(())
     }
