@@ -215,9 +215,9 @@ fn work_precision(quick: bool, out: &mut Vec<WorkPrecisionRow>) {
         }
     }
     let hup: &[(usize, usize)] = if quick {
-        &[(8, 2), (12, 2), (16, 3)]
+        &[(8, 4), (8, 8)]
     } else {
-        &[(8, 2), (12, 2), (16, 3), (24, 4)]
+        &[(8, 4), (8, 8), (8, 12), (8, 16)]
     };
     for &(cells, layers) in hup {
         for cfl in CFLS {

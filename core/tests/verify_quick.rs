@@ -101,12 +101,10 @@ fn friction_slide_stick() {
     check("friction-slide-stick");
 }
 
-/// Cases that do not yet meet their tolerance, so are not enforced here; `furrow verify`
-/// still runs and reports them. huppert: on a fixed topology the no-slip contact line turns
-/// rim tets into slivers within ~2–3 t0, too short a window for the 1/8 ± 0.01 exponent (it
-/// measures 0.10–0.11 at 16–32 cells; the prefactor is within 2 %). Adaptive remeshing
-/// (issue 3, `huppert-remeshed`) is what lets the run reach the similarity regime.
-const NOT_YET_MET: &[&str] = &["huppert"];
+#[test]
+fn huppert() {
+    check("huppert");
+}
 
 #[test]
 fn every_case_has_a_test() {
@@ -120,6 +118,7 @@ fn every_case_has_a_test() {
         "film-carreau",
         "film-bingham",
         "rest",
+        "huppert",
         "conservation",
         "remesh-invariants",
         "remesh-soak",
@@ -128,7 +127,7 @@ fn every_case_has_a_test() {
     ];
     for c in verify::CASES {
         assert!(
-            tested.contains(&c.name) || NOT_YET_MET.contains(&c.name),
+            tested.contains(&c.name),
             "verify case '{}' has no quick test in verify_quick.rs",
             c.name
         );

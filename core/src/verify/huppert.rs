@@ -37,27 +37,15 @@ pub struct HuppertRun {
     pub figures: super::common::RunFigures,
 }
 
-/// Runs the case on `cells` columns per diameter and `layers` layers, to `t_factor` t0.
-/// With `cfl = None` Δt is t0/50 (the verification setting); with `Some(c)` the first step,
-/// from rest, is t0/50 and the CFL condition `c · h / max|v|` alone sets the rest.
-pub fn run_huppert(
-    cells: usize,
-    layers: usize,
-    t_factor: f64,
-    cfl: Option<f64>,
-) -> Result<HuppertRun, String> {
-    run_huppert_with(cells, layers, t_factor, cfl, None)
-}
-
-/// [`run_huppert`] with adaptive remeshing (`huppert-remeshed`): the run is not stopped by
-/// tet quality, since the remesher keeps it.
-pub fn run_huppert_with(
+/// The Huppert scene: a puddle on the similarity profile at `t = t0`, and `t0` itself.
+/// With `cfl = None` Δt is capped at t0/50; with `Some(c)` at `t_factor · t0`.
+pub fn huppert_simulation(
     cells: usize,
     layers: usize,
     t_factor: f64,
     cfl: Option<f64>,
     remesh: Option<crate::mesh::RemeshSettings>,
-) -> Result<HuppertRun, String> {
+) -> (crate::step::Simulation, f64) {
     let r0 = 0.02;
     let h0 = 2e-3;
     let v_target = 3.0 * std::f64::consts::PI * r0 * r0 * h0 / 4.0;
@@ -91,6 +79,33 @@ pub fn run_huppert_with(
     s.solver.relative_tolerance = 1e-9;
     s.remesh = remesh;
     let mut sim = common::simulation(c, m, vec![canvas()], s);
+    sim.time = t0;
+    (sim, t0)
+}
+
+/// Runs the case on `cells` columns per diameter and `layers` layers, to `t_factor` t0.
+/// With `cfl = None` Δt is t0/50 (the verification setting); with `Some(c)` the first step,
+/// from rest, is t0/50 and the CFL condition `c · h / max|v|` alone sets the rest.
+pub fn run_huppert(
+    cells: usize,
+    layers: usize,
+    t_factor: f64,
+    cfl: Option<f64>,
+) -> Result<HuppertRun, String> {
+    run_huppert_with(cells, layers, t_factor, cfl, None)
+}
+
+/// [`run_huppert`] with adaptive remeshing (`huppert-remeshed`): the run is not stopped by
+/// tet quality, since the remesher keeps it.
+pub fn run_huppert_with(
+    cells: usize,
+    layers: usize,
+    t_factor: f64,
+    cfl: Option<f64>,
+    remesh: Option<crate::mesh::RemeshSettings>,
+) -> Result<HuppertRun, String> {
+    let (mut sim, t0) = huppert_simulation(cells, layers, t_factor, cfl, remesh);
+    let nu = MU / RHO;
     let volume = sim.volume().map_err(|e| e.to_string())?;
     let v0 = volume;
     let mut ts = Vec::new();
@@ -103,7 +118,6 @@ pub fn run_huppert_with(
     // Time is counted from the similarity origin: the run starts at t = t0. It stops at
     // t_end, or when the worst tet has lost 80 % of its volume (the fixed topology's limit,
     // before an element inverts).
-    sim.time = t0;
     let mut quality = 1.0;
     let clock = std::time::Instant::now();
     let mut first = true;
@@ -185,7 +199,10 @@ pub fn run_huppert_with(
 
 /// `huppert`.
 pub fn huppert(quick: bool) -> Vec<CaseResult> {
-    let (cells, layers) = if quick { (12, 2) } else { (16, 3) };
+    // The puddle is 20 times wider than it is high and the lubrication flow lives in z:
+    // vertical resolution is what converges the spreading rate (8 cells: exponent 0.116,
+    // 0.118, 0.121, 0.121, 0.121 at 4, 8, 12, 16, 24 layers), horizontal barely matters.
+    let (cells, layers) = if quick { (8, 12) } else { (8, 24) };
     match run_huppert(cells, layers, 8.0, None) {
         Ok(HuppertRun {
             exponent: e,

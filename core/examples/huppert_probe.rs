@@ -1,0 +1,85 @@
+//! Diagnostic: steps the Huppert scene and prints, per step, Δt, counts, the centre height,
+//! the front and the remesh report.
+//! `cargo run --release -p furrow-core --example huppert_probe -- CELLS LAYERS TFACTOR [remesh]`
+use furrow_core::verify::huppert::huppert_simulation;
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let cells: usize = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(16);
+    let layers: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(3);
+    let tf: f64 = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(8.0);
+    let remesh = a
+        .get(4)
+        .map(|_| furrow_core::mesh::RemeshSettings::default());
+    if std::env::var("FIT").is_ok() {
+        let clock = std::time::Instant::now();
+        match furrow_core::verify::huppert::run_huppert_with(cells, layers, tf, None, remesh) {
+            Ok(r) => println!("{} | {:.1} s", r.detail, clock.elapsed().as_secs_f64()),
+            Err(e) => println!("error: {e} | {:.1} s", clock.elapsed().as_secs_f64()),
+        }
+        return;
+    }
+    let every: u64 = std::env::var("EVERY")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let (mut sim, t0) = huppert_simulation(cells, layers, tf, None, remesh);
+    if let Some(n) = std::env::var("DTDIV")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+    {
+        sim.settings.max_dt = t0 / n;
+    }
+    let v = sim.volume().unwrap();
+    let t_end = tf * t0;
+    let mut first = true;
+    while sim.time < t_end * (1.0 - 1e-12) {
+        let limit = if first {
+            sim.settings.max_dt
+        } else {
+            t_end - sim.time
+        };
+        first = false;
+        let t_before = sim.time;
+        if let Err(e) = sim.step(limit) {
+            println!("error: {e}");
+            break;
+        }
+        let p = &sim.complex.particles;
+        let hc = p.x.iter().map(|x| x.z).fold(0.0, f64::max);
+        let rn = (4.0 * v / (3.0 * std::f64::consts::PI * hc)).sqrt();
+        let front =
+            p.x.iter()
+                .map(|x| (x.x * x.x + x.y * x.y).sqrt())
+                .fold(0.0, f64::max);
+        let base =
+            p.x.iter()
+                .filter(|x| x.z < 1e-5)
+                .map(|x| (x.x * x.x + x.y * x.y).sqrt())
+                .fold(0.0, f64::max);
+        let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
+        if sim.step_index % every == 0 {
+            let r = &sim.remesh_report;
+            println!(
+                "{:5} t/t0 {:.4} dt {:.2e} n {} tets {} tris {} segs {} hc {:.4e} rN {:.4e} front {:.4e} base {:.4e} vmax {:.2e} | split {} coll {} snap {} flip {} flat {}",
+                sim.step_index,
+                sim.time / t0,
+                sim.time - t_before,
+                p.len(),
+                sim.complex.tets.len(),
+                sim.complex.tris.len(),
+                sim.complex.segs.len(),
+                hc,
+                rn,
+                front,
+                base,
+                vmax,
+                r.splits,
+                r.collapses,
+                r.snaps,
+                r.flips,
+                r.tets_flattened
+            );
+        }
+    }
+}
