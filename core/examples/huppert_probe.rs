@@ -8,9 +8,20 @@ fn main() {
     let cells: usize = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(16);
     let layers: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(3);
     let tf: f64 = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(8.0);
-    let remesh = a
-        .get(4)
-        .map(|_| furrow_core::mesh::RemeshSettings::default());
+    let getf = |k: &str| std::env::var(k).ok().and_then(|s| s.parse::<f64>().ok());
+    let remesh = a.get(4).map(|_| {
+        let mut r = furrow_core::mesh::RemeshSettings::default();
+        if let Some(v) = getf("C_FLAT") {
+            r.c_flat = v;
+        }
+        if let Some(v) = getf("MIN_DIH") {
+            r.min_dihedral_deg = v;
+        }
+        if let Some(v) = getf("SNAP") {
+            r.snap = v > 0.0;
+        }
+        r
+    });
     if std::env::var("FIT").is_ok() {
         let clock = std::time::Instant::now();
         match furrow_core::verify::huppert::run_huppert_with(cells, layers, tf, None, remesh) {
@@ -24,6 +35,13 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
     let (mut sim, t0) = huppert_simulation(cells, layers, tf, None, remesh);
+    if let Some(h) = getf("LS") {
+        sim.complex
+            .particles
+            .length_scale
+            .iter_mut()
+            .for_each(|l| *l = h);
+    }
     if let Some(n) = std::env::var("DTDIV")
         .ok()
         .and_then(|s| s.parse::<f64>().ok())
@@ -58,6 +76,30 @@ fn main() {
                 .map(|x| (x.x * x.x + x.y * x.y).sqrt())
                 .fold(0.0, f64::max);
         let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
+        if sim.time - t_before < 1e-6 * t0 {
+            let c = &sim.complex;
+            let mut worst = (f64::INFINITY, 0);
+            for (t, tet) in c.tets.iter().enumerate() {
+                let q =
+                    furrow_core::mesh::quality::tet_quality(tet.map(|i| c.particles.x[i as usize]));
+                if q < worst.0 {
+                    worst = (q, t);
+                }
+            }
+            let tet = c.tets[worst.1];
+            println!("stall: worst tet {} quality {:.2e}", worst.1, worst.0);
+            for &i in &tet {
+                let x = c.particles.x[i as usize];
+                println!(
+                    "  p{i} r {:.4e} z {:.4e} v {:?} contact {:?}",
+                    (x.x * x.x + x.y * x.y).sqrt(),
+                    x.z,
+                    c.particles.v[i as usize],
+                    sim.contact[i as usize]
+                );
+            }
+            break;
+        }
         if sim.step_index % every == 0 {
             let r = &sim.remesh_report;
             println!(

@@ -51,6 +51,17 @@ pub struct SoakRun {
 /// `steps` steps of RK4 advection in the reversible field (period 200 steps) plus one
 /// remesh pass each.
 pub fn run_soak(cells: usize, steps: usize, seed: u64) -> SoakRun {
+    run_soak_reporting(cells, steps, seed, &mut |_, _| {})
+}
+
+/// [`run_soak`], calling `progress(step, run so far)` after every step (long runs print
+/// their progress).
+pub fn run_soak_reporting(
+    cells: usize,
+    steps: usize,
+    seed: u64,
+    progress: &mut dyn FnMut(usize, &SoakRun),
+) -> SoakRun {
     let radius = 0.05;
     let h = 2.0 * radius / cells as f64;
     let mut c = Complex::default();
@@ -108,6 +119,7 @@ pub fn run_soak(cells: usize, steps: usize, seed: u64) -> SoakRun {
             run.worst_dihedral_deg = run.worst_dihedral_deg.min(q.min_dihedral_deg);
         }
         run.steps = step + 1;
+        progress(step + 1, &run);
     }
     match measured_volume(&mut c, 0.0) {
         Ok(v) => run.volume_drift = (v - v0).abs() / v0,
