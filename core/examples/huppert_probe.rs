@@ -35,6 +35,9 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
     let (mut sim, t0) = huppert_simulation(cells, layers, tf, None, remesh);
+    if let Some(vc) = getf("VC") {
+        sim.settings.volume_correction = vc;
+    }
     if let Some(h) = getf("LS") {
         sim.complex
             .particles
@@ -76,6 +79,30 @@ fn main() {
                 .map(|x| (x.x * x.x + x.y * x.y).sqrt())
                 .fold(0.0, f64::max);
         let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
+        if let Some(th) = getf("SPIKE") {
+            let c = &sim.complex;
+            let mut shown = 0;
+            for i in 0..c.particles.len() {
+                let v = c.particles.v[i];
+                if v.length() > th && shown < 3 {
+                    shown += 1;
+                    let x = c.particles.x[i];
+                    let nt = c.tets.iter().filter(|t| t.contains(&(i as u32))).count();
+                    let nf = c.tris.iter().filter(|t| t.contains(&(i as u32))).count();
+                    let ns = c.segs.iter().filter(|t| t.contains(&(i as u32))).count();
+                    println!(
+                        "  spike p{i} r {:.4e} z {:.4e} |v| {:.2e} v {:?} thick {:.2e} mass {:.2e} tets {nt} tris {nf} segs {ns} contact {:?}",
+                        (x.x * x.x + x.y * x.y).sqrt(),
+                        x.z,
+                        v.length(),
+                        v,
+                        c.particles.thickness[i],
+                        c.particles.mass[i],
+                        sim.contact[i]
+                    );
+                }
+            }
+        }
         if sim.time - t_before < 1e-6 * t0 {
             let c = &sim.complex;
             let mut worst = (f64::INFINITY, 0);

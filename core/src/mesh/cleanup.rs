@@ -25,26 +25,11 @@ fn key2(s: [u32; 2]) -> [u32; 2] {
     [s[0].min(s[1]), s[0].max(s[1])]
 }
 
-/// Removes non-maximal, duplicate and degenerate free triangles and segments.
+/// Removes non-maximal, duplicate and degenerate free triangles and segments. Asks the
+/// editor's incidence whether a triangle is a tet face or a segment an edge of a higher
+/// element, so the cost follows the number of free triangles and segments, not of tets.
 pub fn cleanup(ed: &mut MeshEditor) -> CleanupCounts {
     let mut counts = CleanupCounts::default();
-    let mut faces: HashSet<[u32; 3]> = HashSet::new();
-    let mut edges: HashSet<[u32; 2]> = HashSet::new();
-    for t in 0..ed.complex.tets.len() as u32 {
-        if !ed.tet_alive(t) {
-            continue;
-        }
-        let tt = ed.complex.tets[t as usize];
-        for k in 0..4 {
-            let f: Vec<u32> = (0..4).filter(|&m| m != k).map(|m| tt[m]).collect();
-            faces.insert(key3([f[0], f[1], f[2]]));
-        }
-        for i in 0..4 {
-            for j in i + 1..4 {
-                edges.insert(key2([tt[i], tt[j]]));
-            }
-        }
-    }
     let mut seen_tri: HashSet<[u32; 3]> = HashSet::new();
     for f in 0..ed.complex.tris.len() as u32 {
         if !ed.tri_alive(f) {
@@ -53,17 +38,9 @@ pub fn cleanup(ed: &mut MeshEditor) -> CleanupCounts {
         let ff = ed.complex.tris[f as usize];
         let k = key3(ff);
         let area = ed.edge(ff[0], ff[1]).cross(ed.edge(ff[0], ff[2])).length();
-        if faces.contains(&k) || !seen_tri.insert(k) || !(area > 0.0) {
+        if ed.face_in_tet(ff[0], ff[1], ff[2]) || !seen_tri.insert(k) || !(area > 0.0) {
             ed.remove_tri(f);
             counts.triangles += 1;
-        }
-    }
-    for f in 0..ed.complex.tris.len() as u32 {
-        if ed.tri_alive(f) {
-            let ff = ed.complex.tris[f as usize];
-            for k in 0..3 {
-                edges.insert(key2([ff[k], ff[(k + 1) % 3]]));
-            }
         }
     }
     let mut seen_seg: HashSet<[u32; 2]> = HashSet::new();
@@ -73,7 +50,10 @@ pub fn cleanup(ed: &mut MeshEditor) -> CleanupCounts {
         }
         let ss = ed.complex.segs[s as usize];
         let k = key2(ss);
-        if edges.contains(&k) || !seen_seg.insert(k) || !(ed.edge(ss[0], ss[1]).length() > 0.0) {
+        if ed.edge_in_higher(ss[0], ss[1])
+            || !seen_seg.insert(k)
+            || !(ed.edge(ss[0], ss[1]).length() > 0.0)
+        {
             ed.remove_seg(s);
             counts.segments += 1;
         }

@@ -1,7 +1,7 @@
 //! Structural invariants of a complex after remeshing, and the tet quality distribution.
 //! Property tests and the `remesh-*` verification cases check these after every operation.
 
-use std::collections::HashSet;
+use rayon::slice::ParallelSliceMut;
 
 use super::editor::MeshEditor;
 use super::quality::{tet_min_dihedral_deg, tet_quality};
@@ -13,61 +13,80 @@ use crate::complex::Complex;
 /// every tet face shared by at most two tets.
 pub fn check_complex(c: &Complex) -> Result<(), String> {
     c.validate().map_err(|e| e.to_string())?;
-    let mut tets: HashSet<[u32; 4]> = HashSet::new();
-    let mut face_count: std::collections::HashMap<[u32; 3], u32> = Default::default();
-    let mut edges: HashSet<[u32; 2]> = HashSet::new();
-    for (t, tt) in c.tets.iter().enumerate() {
-        let mut k = *tt;
+    // Sorted key lists rather than hash sets: the soak test runs this after every step on
+    // ~180k tets, and one sort of the faces is several times cheaper than hashing them.
+    let sorted = |mut k: [u32; 4]| {
         k.sort_unstable();
-        if !tets.insert(k) {
-            return Err(format!("tet {t} {tt:?} is a duplicate"));
-        }
-        for skip in 0..4 {
-            let mut f = [0u32; 3];
-            let mut n = 0;
-            for (m, &v) in k.iter().enumerate() {
-                if m != skip {
-                    f[n] = v;
-                    n += 1;
+        k
+    };
+    let mut tets: Vec<([u32; 4], usize)> = c
+        .tets
+        .iter()
+        .enumerate()
+        .map(|(t, tt)| (sorted(*tt), t))
+        .collect();
+    tets.par_sort_unstable();
+    if let Some(w) = tets.windows(2).find(|w| w[0].0 == w[1].0) {
+        let t = w[1].1;
+        return Err(format!("tet {t} {:?} is a duplicate", c.tets[t]));
+    }
+    let mut faces: Vec<[u32; 3]> = Vec::with_capacity(4 * tets.len());
+    // Edges are only needed to check free segments.
+    let want_edges = !c.segs.is_empty();
+    let mut edges: Vec<[u32; 2]> = Vec::new();
+    for (k, _) in &tets {
+        faces.extend([
+            [k[1], k[2], k[3]],
+            [k[0], k[2], k[3]],
+            [k[0], k[1], k[3]],
+            [k[0], k[1], k[2]],
+        ]);
+        if want_edges {
+            for i in 0..4 {
+                for j in i + 1..4 {
+                    edges.push([k[i], k[j]]);
                 }
-            }
-            let e = face_count.entry(f).or_insert(0);
-            *e += 1;
-            if *e > 2 {
-                return Err(format!("face {f:?} is shared by more than two tets"));
-            }
-        }
-        for i in 0..4 {
-            for j in i + 1..4 {
-                edges.insert([k[i], k[j]]);
             }
         }
     }
-    let mut tris: HashSet<[u32; 3]> = HashSet::new();
+    // Keys are plain integer arrays, so the parallel sort's result is the sequential one.
+    faces.par_sort_unstable();
+    if let Some(w) = faces.windows(3).find(|w| w[0] == w[2]) {
+        return Err(format!("face {:?} is shared by more than two tets", w[0]));
+    }
+    let mut tris: Vec<([u32; 3], usize)> = Vec::with_capacity(c.tris.len());
     for (f, ff) in c.tris.iter().enumerate() {
         let mut k = *ff;
         k.sort_unstable();
-        if face_count.contains_key(&k) {
+        if faces.binary_search(&k).is_ok() {
             return Err(format!("free triangle {f} {ff:?} is a face of a tet"));
         }
-        if !tris.insert(k) {
-            return Err(format!("triangle {f} {ff:?} is a duplicate"));
+        tris.push((k, f));
+        if want_edges {
+            edges.extend([[k[0], k[1]], [k[1], k[2]], [k[0], k[2]]]);
         }
-        edges.insert([k[0], k[1]]);
-        edges.insert([k[1], k[2]]);
-        edges.insert([k[0], k[2]]);
     }
-    let mut segs: HashSet<[u32; 2]> = HashSet::new();
+    tris.sort_unstable();
+    if let Some(w) = tris.windows(2).find(|w| w[0].0 == w[1].0) {
+        let f = w[1].1;
+        return Err(format!("triangle {f} {:?} is a duplicate", c.tris[f]));
+    }
+    edges.par_sort_unstable();
+    edges.dedup();
+    let mut segs: Vec<([u32; 2], usize)> = Vec::with_capacity(c.segs.len());
     for (s, ss) in c.segs.iter().enumerate() {
         let k = [ss[0].min(ss[1]), ss[0].max(ss[1])];
-        if edges.contains(&k) {
+        if edges.binary_search(&k).is_ok() {
             return Err(format!(
                 "free segment {s} {ss:?} is an edge of a tet or triangle"
             ));
         }
-        if !segs.insert(k) {
-            return Err(format!("segment {s} {ss:?} is a duplicate"));
-        }
+        segs.push((k, s));
+    }
+    segs.sort_unstable();
+    if let Some(w) = segs.windows(2).find(|w| w[0].0 == w[1].0) {
+        let s = w[1].1;
+        return Err(format!("segment {s} {:?} is a duplicate", c.segs[s]));
     }
     Ok(())
 }
@@ -183,4 +202,119 @@ pub fn tet_quality_stats(c: &Complex) -> TetQualityStats {
         s.mean_quality = sum / s.count as f64;
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use super::check_complex;
+    use crate::complex::Complex;
+    use crate::scene::build::{ShapeAttributes, add_tet_block};
+
+    /// A 2×1×1 block of Kuhn tets (12 tets), valid.
+    fn block() -> Complex {
+        let mut c = Complex::default();
+        let attr = ShapeAttributes {
+            material: 0,
+            density: 1000.0,
+            velocity: DVec3::ZERO,
+            temperature: 0.0,
+            length_scale: 1.0,
+        };
+        add_tet_block(
+            &mut c,
+            DVec3::ZERO,
+            DVec3::new(2.0, 1.0, 1.0),
+            [2, 1, 1],
+            [false; 3],
+            attr,
+            &|_| true,
+        );
+        c
+    }
+
+    fn add(c: &mut Complex, x: DVec3) -> u32 {
+        c.particles
+            .push(x, DVec3::ZERO, 1.0, 1000.0, 0.1, 0.0, 1.0, 0)
+    }
+
+    fn expect(c: &Complex, what: &str) {
+        match check_complex(c) {
+            Ok(()) => panic!("check_complex accepted a complex with {what}"),
+            Err(e) => assert!(e.contains(what), "expected '{what}', got '{e}'"),
+        }
+    }
+
+    #[test]
+    fn accepts_a_valid_block() {
+        assert_eq!(check_complex(&block()), Ok(()));
+    }
+
+    /// Regression for the sort-based rewrite (it replaced hash sets): every invariant must
+    /// still be caught.
+    #[test]
+    fn catches_every_broken_invariant() {
+        let mut c = block();
+        let t = c.tets[3];
+        c.tets.push([t[1], t[0], t[3], t[2]]);
+        expect(&c, "is a duplicate");
+
+        let mut c = block();
+        let t = c.tets[0];
+        let f = [t[0], t[1], t[2]];
+        c.tris.push(f);
+        expect(&c, "is a face of a tet");
+
+        let mut c = block();
+        let e = [c.tets[0][0], c.tets[0][1]];
+        c.segs.push(e);
+        expect(&c, "is an edge of a tet or triangle");
+
+        let mut c = block();
+        let n = c.particles.len() as u32;
+        add(&mut c, DVec3::new(5.0, 0.0, 0.0));
+        add(&mut c, DVec3::new(6.0, 0.0, 0.0));
+        add(&mut c, DVec3::new(5.0, 1.0, 0.0));
+        c.tris.push([n, n + 1, n + 2]);
+        c.tris.push([n + 2, n, n + 1]);
+        expect(&c, "triangle 1");
+
+        let mut c = block();
+        let n = c.particles.len() as u32;
+        add(&mut c, DVec3::new(5.0, 0.0, 0.0));
+        add(&mut c, DVec3::new(6.0, 0.0, 0.0));
+        c.segs.push([n, n + 1]);
+        c.segs.push([n + 1, n]);
+        expect(&c, "segment 1");
+
+        // A third tet on an interior face: a point above the face shared by two tets.
+        let mut c = block();
+        let (mut shared, mut count) = (None, std::collections::BTreeMap::new());
+        for tt in &c.tets {
+            let mut k = *tt;
+            k.sort_unstable();
+            for skip in 0..4 {
+                let f: Vec<u32> = (0..4).filter(|&m| m != skip).map(|m| k[m]).collect();
+                *count.entry(f).or_insert(0) += 1;
+            }
+        }
+        for (f, n) in count {
+            if n == 2 {
+                shared = Some(f);
+                break;
+            }
+        }
+        let f = shared.expect("an interior face");
+        let n = c.particles.len() as u32;
+        add(&mut c, DVec3::new(0.37, 0.61, 2.9));
+        let mut tet = [f[0], f[1], f[2], n];
+        let x = |i: u32| c.particles.x[i as usize];
+        let v = (x(tet[1]) - x(tet[0])).dot((x(tet[2]) - x(tet[0])).cross(x(tet[3]) - x(tet[0])));
+        if v < 0.0 {
+            tet.swap(0, 1);
+        }
+        c.tets.push(tet);
+        expect(&c, "shared by more than two tets");
+    }
 }

@@ -141,37 +141,25 @@ impl RemeshReport {
 
 /// Unique edges of the live elements with their lengths, sorted by (length, a, b).
 fn edges(ed: &MeshEditor) -> Vec<(f64, u32, u32)> {
+    // Each edge once, as (a, b) with a < b in (a, b) order, from every particle's own
+    // incidence (one small sort per particle instead of one sort of every tet's six edges).
     let mut out: Vec<(f64, u32, u32)> = Vec::new();
-    let mut push = |a: u32, b: u32| {
-        let (a, b) = (a.min(b), a.max(b));
-        out.push((0.0, a, b));
-    };
+    let mut ring: Vec<u32> = Vec::new();
     let c = &ed.complex;
-    for (t, tt) in c.tets.iter().enumerate() {
-        if ed.tet_alive(t as u32) {
-            for i in 0..4 {
-                for j in i + 1..4 {
-                    push(tt[i], tt[j]);
-                }
-            }
+    for a in 0..ed.len() as u32 {
+        ring.clear();
+        for &t in ed.tets_of(a) {
+            ring.extend(c.tets[t as usize].iter().copied().filter(|&b| b > a));
         }
-    }
-    for (f, ff) in c.tris.iter().enumerate() {
-        if ed.tri_alive(f as u32) {
-            for k in 0..3 {
-                push(ff[k], ff[(k + 1) % 3]);
-            }
+        for &f in ed.tris_of(a) {
+            ring.extend(c.tris[f as usize].iter().copied().filter(|&b| b > a));
         }
-    }
-    for (s, ss) in c.segs.iter().enumerate() {
-        if ed.seg_alive(s as u32) {
-            push(ss[0], ss[1]);
+        for &sg in ed.segs_of(a) {
+            ring.extend(c.segs[sg as usize].iter().copied().filter(|&b| b > a));
         }
-    }
-    out.sort_unstable_by_key(|e| (e.1, e.2));
-    out.dedup_by_key(|e| (e.1, e.2));
-    for e in out.iter_mut() {
-        e.0 = ed.edge(e.1, e.2).length();
+        ring.sort_unstable();
+        ring.dedup();
+        out.extend(ring.iter().map(|&b| (ed.edge(a, b).length(), a, b)));
     }
     out.sort_by(by_key_then_ids);
     out
