@@ -146,6 +146,23 @@ fn replay_throughput(out: &mut Vec<ReplayRow>) -> Result<()> {
             }
             Err(e) => return Err(e),
         };
+        if choice == RendererChoice::Cpu {
+            // The renderer-independent part of a render: raster + smoothing (CPU, rayon).
+            let mut times = Vec::new();
+            for _ in 0..REPEATS {
+                let t = Instant::now();
+                renderer.raster(&replay.sim.complex)?;
+                times.push(t.elapsed().as_secs_f64());
+            }
+            out.push(ReplayRow {
+                part: "raster + smoothing (of the render rows)".into(),
+                steps_per_second: None,
+                steps: None,
+                milliseconds: Some(1e3 * median(times.clone())),
+                size: "1024×1024".into(),
+                seconds: times.iter().sum(),
+            });
+        }
         let mut times = Vec::new();
         for _ in 0..REPEATS {
             let t = Instant::now();

@@ -6,8 +6,6 @@
 //! These tests need a GPU adapter; lavapipe (software Vulkan) is enough:
 //! `apt-get install mesa-vulkan-drivers libvulkan1`. Without one they fail, never skip.
 
-use std::time::Instant;
-
 use furrow_core::render::{
     HeightField, LinearImage, ShadeSettings, SpectralInputs, encode, shade_cpu,
 };
@@ -389,40 +387,5 @@ fn bad_inputs_are_refused() {
             .map(|j| sp.rgb_weights[c * BANDS + j] * sp.ground[j])
             .sum();
         assert!((got as f64 - expect).abs() < 1e-5);
-    }
-}
-
-/// `cargo test --release -p furrow-shaders --test cpu_gpu_agree -- --ignored --nocapture`
-#[test]
-#[ignore = "timing, not a check"]
-fn timings_cpu_vs_gpu() {
-    let gpu = renderer();
-    let sp = spectra();
-    let st = ShadeSettings {
-        weave_amplitude: 4e-5,
-        ..ShadeSettings::default()
-    };
-    for n in [512, 1024] {
-        let sc = scene(n);
-        let data = gpu_data(&sc.field(), &sp, &st);
-        let median = |f: &dyn Fn()| {
-            let mut t: Vec<f64> = (0..3)
-                .map(|_| {
-                    let s = Instant::now();
-                    f();
-                    s.elapsed().as_secs_f64()
-                })
-                .collect();
-            t.sort_by(f64::total_cmp);
-            t[1]
-        };
-        gpu.render(&data.inputs()).unwrap(); // warm-up
-        let cpu_t = median(&|| drop(shade_cpu(&sc.field(), &sp, &st).unwrap()));
-        let gpu_t = median(&|| drop(gpu.render(&data.inputs()).unwrap()));
-        eprintln!(
-            "{n}²: CPU {cpu_t:.3} s ({} threads), GPU {gpu_t:.3} s ({})",
-            rayon::current_num_threads(),
-            gpu.adapter()
-        );
     }
 }

@@ -464,8 +464,7 @@ impl MeshEditor {
             faces.push([k[0], k[1], k[3]]);
             faces.push([k[0], k[1], k[2]]);
         }
-        // Plain integer keys: the parallel sort gives the sequential order.
-        rayon::slice::ParallelSliceMut::par_sort_unstable(&mut faces[..]);
+        faces.sort_unstable();
         let mut out: Vec<bool> = (0..n)
             .map(|i| {
                 !self.vtri[i].is_empty() || !self.vseg[i].is_empty() || self.vtet[i].is_empty()

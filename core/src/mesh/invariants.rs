@@ -1,8 +1,6 @@
 //! Structural invariants of a complex after remeshing, and the tet quality distribution.
 //! Property tests and the `remesh-*` verification cases check these after every operation.
 
-use rayon::slice::ParallelSliceMut;
-
 use super::editor::MeshEditor;
 use super::quality::{tet_min_dihedral_deg, tet_quality};
 use crate::complex::Complex;
@@ -25,7 +23,7 @@ pub fn check_complex(c: &Complex) -> Result<(), String> {
         .enumerate()
         .map(|(t, tt)| (sorted(*tt), t))
         .collect();
-    tets.par_sort_unstable();
+    tets.sort_unstable();
     if let Some(w) = tets.windows(2).find(|w| w[0].0 == w[1].0) {
         let t = w[1].1;
         return Err(format!("tet {t} {:?} is a duplicate", c.tets[t]));
@@ -49,8 +47,7 @@ pub fn check_complex(c: &Complex) -> Result<(), String> {
             }
         }
     }
-    // Keys are plain integer arrays, so the parallel sort's result is the sequential one.
-    faces.par_sort_unstable();
+    faces.sort_unstable();
     if let Some(w) = faces.windows(3).find(|w| w[0] == w[2]) {
         return Err(format!("face {:?} is shared by more than two tets", w[0]));
     }
@@ -71,7 +68,7 @@ pub fn check_complex(c: &Complex) -> Result<(), String> {
         let f = w[1].1;
         return Err(format!("triangle {f} {:?} is a duplicate", c.tris[f]));
     }
-    edges.par_sort_unstable();
+    edges.sort_unstable();
     edges.dedup();
     let mut segs: Vec<([u32; 2], usize)> = Vec::with_capacity(c.segs.len());
     for (s, ss) in c.segs.iter().enumerate() {

@@ -567,33 +567,3 @@ fn raster_errors_are_reported_not_panicked() {
     );
     let _ = PI;
 }
-
-/// Time to rasterise a ~20k-particle glob at 1024² (release; run with `--ignored
-/// --nocapture`).
-#[test]
-#[ignore]
-fn raster_timing_glob_1024() {
-    let mut c = Complex::default();
-    glob(&mut c, [0.0, 0.0], 5e-3, None, 42);
-    let g = RasterGrid::covering(-5.5e-3, -5.5e-3, 5.5e-3, 5.5e-3, 1024, 1024).unwrap();
-    let mut times = Vec::new();
-    let mut r = None;
-    for _ in 0..5 {
-        let t = std::time::Instant::now();
-        r = Some(rasterize(&c, None, &g).unwrap());
-        times.push(t.elapsed().as_secs_f64());
-    }
-    times.sort_by(f64::total_cmp);
-    let r = r.unwrap();
-    let v = paint_volume(&c);
-    eprintln!(
-        "glob: {} particles, {} tets; 1024²: median {:.3} s (min {:.3}, max {:.3}) on {} threads; volume error {:.2e}",
-        c.particles.len(),
-        c.tets.len(),
-        times[2],
-        times[0],
-        times[4],
-        rayon::current_num_threads(),
-        (r.total_volume() - v).abs() / v
-    );
-}
