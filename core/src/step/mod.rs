@@ -553,10 +553,8 @@ impl Simulation {
     /// The time step the CFL condition allows now: `cfl · h / max |v|`, capped by `max_dt`
     /// (which also bounds the first step of a body starting from rest).
     ///
-    /// On a fixed topology h is the shortest element edge (the smallest meshing length scale
-    /// when there are only droplets). With remeshing on, h is the shortest edge the remesher
-    /// keeps, `c_coll ·` the smallest length scale, and each element also gets the inversion
-    /// guard: no vertex may travel, relative to the element's others, more than
+    /// h is the shortest element edge (the smallest meshing length scale when there are only
+    /// droplets). With remeshing on, each element also gets the inversion guard: no vertex may travel, relative to the element's others, more than
     /// [`INVERSION_GUARD`] of its smallest altitude (tets, triangles) or length (segments) in
     /// one step. A short edge the remesher is about to collapse then limits Δt only if it
     /// is also being squeezed fast: taking the global shortest edge over the global fastest
