@@ -34,7 +34,12 @@ pub const FILAMENT_MEMBRANE_FACTOR: f64 = 1.0;
 /// Relative diagonal added on tet-vertex DOFs of the projection (see [`project_with_target`]).
 pub const PRESSURE_REGULARIZATION: f64 = 1e-9;
 
-/// Largest fraction of a particle's volume the volume correction removes in one step.
+/// Largest fraction of a particle's volume the volume correction removes in a step of
+/// `max_dt`; a shorter step removes proportionally less, so the correction's speed is
+/// bounded by `MAX_VOLUME_CORRECTION · h / max_dt` whatever Δt is. (A cap per step instead
+/// let the speed grow as 1/Δt: the CFL step shrank with it, each step carried out only
+/// Δt_{k+1}/Δt_k of its correction, and the pour scene's particles went 0.5 → 7000 m/s in
+/// five steps.)
 pub const MAX_VOLUME_CORRECTION: f64 = 0.05;
 
 /// Stage 7: the projection. `target_divergence` (m³/s per DOF) is added to the right-hand
@@ -146,9 +151,10 @@ pub fn project_with_target(
     // Volume correction: each tet-vertex DOF's control volume W_n is driven back to its rest
     // volume m/ρ over one step (a target divergence β (m/ρ − W_n)/Δt), so per-particle volume
     // does not drift; the free surface makes this well posed.
-    // The correction of one step is capped at MAX_VOLUME_CORRECTION of the particle's
-    // volume, so a large local error (a remeshing operation's density jump) is removed
-    // over several steps instead of by one violent impulse.
+    // The correction is capped at MAX_VOLUME_CORRECTION of the particle's volume per
+    // max_dt of time, so a large local error (a remeshing operation's density jump) is
+    // removed over several steps instead of by one violent impulse, at a speed that does
+    // not grow as Δt shrinks.
     let beta = sim.settings.volume_correction;
     if beta > 0.0 {
         let p = &sim.complex.particles;
@@ -157,7 +163,7 @@ pub fn project_with_target(
             let rest = p.mass[i] / p.density[i];
             let w = frame.volumes.w[i];
             if frame.volumes.tri_share[i] == 0.0 && frame.volumes.seg_share[i] == 0.0 {
-                let cap = MAX_VOLUME_CORRECTION * w;
+                let cap = MAX_VOLUME_CORRECTION * w * (dt / sim.settings.max_dt).min(1.0);
                 rhs[d] += (beta * (rest - w)).clamp(-cap, cap) / dt;
             }
             rhs_abs[d] += beta * (rest + w) / dt;

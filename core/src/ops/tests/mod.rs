@@ -288,3 +288,4 @@ pub(super) const DT: f64 = 1e-3;
 mod assembly;
 mod gradients;
 mod projection;
+mod volume_correction;
