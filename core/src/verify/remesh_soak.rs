@@ -132,8 +132,8 @@ pub fn run_soak_reporting(
     run
 }
 
-/// The `remesh-soak` case: full = 21.5k particles for 10,000 steps (about two hours on a
-/// 2-core machine: 0.6–0.8 s a step at ~180k tets); quick = 1.3k for 200 (5 s).
+/// The `remesh-soak` case: full = 21.5k particles for 10,000 steps (about 1.5 hours on one
+/// thread: 0.52 s a step at 160k–180k tets); quick = 1.3k for 200 (4 s).
 pub fn case(quick: bool) -> Vec<CaseResult> {
     let (cells, steps) = if quick { (12, 200) } else { (33, 10_000) };
     let run = run_soak(cells, steps, 2015);
