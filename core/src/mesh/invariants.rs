@@ -207,18 +207,12 @@ mod tests {
 
     use super::check_complex;
     use crate::complex::Complex;
-    use crate::scene::build::{ShapeAttributes, add_tet_block};
+    use crate::scene::build::add_tet_block;
 
     /// A 2×1×1 block of Kuhn tets (12 tets), valid.
     fn block() -> Complex {
         let mut c = Complex::default();
-        let attr = ShapeAttributes {
-            material: 0,
-            density: 1000.0,
-            velocity: DVec3::ZERO,
-            temperature: 0.0,
-            length_scale: 1.0,
-        };
+        let attr = crate::verify::common::attr(1000.0, 1.0);
         add_tet_block(
             &mut c,
             DVec3::ZERO,
