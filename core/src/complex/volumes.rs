@@ -192,17 +192,7 @@ impl ControlVolumes {
                 continue;
             }
             let cc = self.tet_share[i] - p.mass[i] / p.density[i];
-            let mut l = if a > 0.0 {
-                // Stable root of a λ² + b λ + c = 0 (c ≤ 0 for a physical state).
-                let disc = (b * b - 4.0 * a * cc).max(0.0);
-                if b > 0.0 {
-                    -2.0 * cc / (b + disc.sqrt())
-                } else {
-                    (-cc / a).max(0.0).sqrt()
-                }
-            } else {
-                -cc / b
-            };
+            let mut l = thickness_root(a, b, cc);
             if !(l >= min_thickness) {
                 l = min_thickness;
             }
@@ -217,5 +207,22 @@ impl ControlVolumes {
     /// Σ W_n (m³), summed in index order.
     pub fn total_volume(&self) -> f64 {
         self.w.iter().sum()
+    }
+}
+
+/// The thickness λ that solves a λ² + b λ + c = 0 (BRIEF §3.3): W_n(λ) = m/ρ with
+/// `a` = (π/4) × the particle's segment length share, `b` its triangle area share and
+/// `c` = tet share − m/ρ (c ≤ 0 for a physical state). The stable root, unclamped: it is
+/// negative (or zero) where the tet share alone already exceeds m/ρ.
+pub fn thickness_root(a: f64, b: f64, c: f64) -> f64 {
+    if a > 0.0 {
+        let disc = (b * b - 4.0 * a * c).max(0.0);
+        if b > 0.0 {
+            -2.0 * c / (b + disc.sqrt())
+        } else {
+            (-c / a).max(0.0).sqrt()
+        }
+    } else {
+        -c / b
     }
 }

@@ -265,6 +265,7 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
         .copied()
         .filter(|&v| v != a && v != b)
         .collect();
+    ed.settle_thickness(&[a, b]);
     let mut densities = ed.densities(&ring);
     let pair = {
         let w = ed.control_volume(a) + ed.control_volume(b);

@@ -276,9 +276,51 @@ impl MeshEditor {
             .transfer(from, to, amount, &mut self.lineage);
     }
 
+    /// The thickness update (BRIEF §3.3) of the particles `vs` at their current elements:
+    /// each with triangle or segment incidence gets the λ ≥ 0 that solves ρ W_n(λ) = m
+    /// (0 where its tet share alone exceeds m/ρ); tet-only particles and points are left
+    /// as they are. An operation that measures control volumes with a stale λ — a sheet
+    /// just made by flattening, a thickness last set before advection — would otherwise
+    /// move mass by the wrong volume: mass from a tet into a sheet particle makes volume.
+    pub fn settle_thickness(&mut self, vs: &[u32]) {
+        for &i in vs {
+            if self.is_dead(i) || self.is_point(i) {
+                continue;
+            }
+            if self.tris_of(i).is_empty() && self.segs_of(i).is_empty() {
+                continue;
+            }
+            let (mut share, mut b, mut l) = (0.0, 0.0, 0.0);
+            for &t in self.tets_of(i) {
+                share += self.tet_volume(self.complex.tets[t as usize]).abs() / 4.0;
+            }
+            for &f in self.tris_of(i) {
+                let [p, q, r] = self.complex.tris[f as usize];
+                b += 0.5 * self.edge(p, q).cross(self.edge(p, r)).length() / 3.0;
+            }
+            for &sg in self.segs_of(i) {
+                let [p, q] = self.complex.segs[sg as usize];
+                l += self.edge(p, q).length() / 2.0;
+            }
+            let pt = &mut self.complex.particles;
+            let c = share - pt.mass[i as usize] / pt.density[i as usize];
+            let lam =
+                crate::complex::volumes::thickness_root(0.25 * std::f64::consts::PI * l, b, c);
+            pt.thickness[i as usize] = if lam > 0.0 { lam } else { 0.0 };
+        }
+    }
+
+    /// The thickness update of every live particle (see [`MeshEditor::settle_thickness`]).
+    pub fn settle_all_thickness(&mut self) {
+        let all: Vec<u32> = (0..self.len() as u32).collect();
+        self.settle_thickness(&all);
+    }
+
     /// The effective densities m/W of `group` (0 where W = 0), to pass to
-    /// [`MeshEditor::rebalance`] after an operation.
-    pub fn densities(&self, group: &[u32]) -> Vec<(u32, f64)> {
+    /// [`MeshEditor::rebalance`] after an operation. The group's thickness is settled
+    /// first ([`MeshEditor::settle_thickness`]).
+    pub fn densities(&mut self, group: &[u32]) -> Vec<(u32, f64)> {
+        self.settle_thickness(group);
         group
             .iter()
             .map(|&v| {
@@ -298,7 +340,8 @@ impl MeshEditor {
     /// factor so the group's mass is exact. Where ρW = m held it holds again; an operation
     /// that changed the group's volume spreads the mismatch over the group. Mass moves
     /// through [`MeshEditor::transfer`] (momentum exact), greedily in group order, and no
-    /// particle gives more than three quarters of its mass.
+    /// particle gives more than three quarters of its mass. The group's thickness is settled
+    /// afterwards ([`MeshEditor::settle_thickness`]).
     pub fn rebalance(&mut self, group: &[(u32, f64)]) {
         let live: Vec<(u32, f64)> = group
             .iter()
@@ -313,6 +356,8 @@ impl MeshEditor {
         let total: f64 = live.iter().map(|&(v, _)| mass(self, v)).sum();
         let sum_want: f64 = want.iter().sum();
         if !(sum_want > 0.0) {
+            let vs: Vec<u32> = group.iter().map(|&(v, _)| v).collect();
+            self.settle_thickness(&vs);
             return;
         }
         let k = total / sum_want;
@@ -337,6 +382,8 @@ impl MeshEditor {
                 budget[d] -= amount;
             }
         }
+        let vs: Vec<u32> = group.iter().map(|&(v, _)| v).collect();
+        self.settle_thickness(&vs);
     }
 
     /// Control volume W_n of Eq. 4 of particle `i` from its live elements and its current

@@ -41,6 +41,9 @@ pub mod spatial_hash;
 pub mod split_edge;
 pub mod transitions;
 
+#[cfg(test)]
+mod tests;
+
 use crate::complex::Complex;
 use crate::complex::mutation::Lineage;
 use collapse_edge::CollapseLimits;
@@ -200,6 +203,8 @@ pub fn remesh_observed(
     after: &mut dyn FnMut(&MeshEditor, &'static str),
 ) -> (Complex, Lineage, RemeshReport) {
     let mut ed = MeshEditor::new(complex);
+    // Thickness as the particles' mass implies it now (it was last set before advection).
+    ed.settle_all_thickness();
     let mut r = RemeshReport::default();
     let lim = CollapseLimits {
         c_split: s.c_split,

@@ -107,6 +107,7 @@ pub fn try_snap(ed: &mut MeshEditor, i: u32, j: u32, min_quality: f64) -> bool {
     group.extend(ed.neighbours(j));
     group.sort_unstable();
     group.dedup();
+    ed.settle_thickness(&[i, j]);
     let mut densities = ed.densities(&group);
     let pair = {
         let w = ed.control_volume(i) + ed.control_volume(j);

@@ -2,9 +2,11 @@
 //! triangle becomes segments, a sheet thinner than its rupture thickness tears into rims and
 //! filaments, a filament thinner than its rupture diameter breaks into droplets.
 //!
-//! No particle changes here: mass, momentum and every attribute stay on the particles, and
-//! the volume moves to the new elements through the thickness update (§3.3), which solves
-//! ρ W_n(λ) = m on the next measurement. Up-transitions are the vertex snap.
+//! No particle's mass changes here: mass, momentum and every attribute stay on the
+//! particles, and the volume moves to the new elements through the thickness update (§3.3),
+//! which solves ρ W_n(λ) = m; it is done for the element's vertices right away
+//! ([`MeshEditor::settle_thickness`]), so later operations in the pass see the new sheet's λ.
+//! Up-transitions are the vertex snap.
 
 use glam::DVec3;
 
@@ -13,9 +15,10 @@ use super::editor::MeshEditor;
 /// Outward faces of a positively oriented tet, face k opposite vertex k.
 const FACES: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
 
-/// Replaces tet `t` by the larger cover of its faces projected on the plane of its largest
-/// face (2 faces for a quad-like sliver, 3 for a cap over an interior vertex), skipping faces
-/// that surviving tets or existing triangles already have. Returns the triangles added.
+/// Replaces tet `t` by a cover of its faces projected on the plane of its largest face (2
+/// faces for a quad-like sliver, 3 for a cap over an interior vertex): the side with more
+/// faces that no other tet has, else the larger, skipping faces that surviving tets or
+/// existing triangles already have. Returns the triangles added.
 pub fn flatten_tet(ed: &mut MeshEditor, t: u32) -> usize {
     let tt = ed.complex.tets[t as usize];
     let x0 = ed.x(tt[0]);
@@ -29,7 +32,23 @@ pub fn flatten_tet(ed: &mut MeshEditor, t: u32) -> usize {
         .expect("four faces");
     let axis = normals[big];
     let (pos, neg): (Vec<usize>, Vec<usize>) = (0..4).partition(|&k| normals[k].dot(axis) > 0.0);
-    let cover = if neg.len() > pos.len() { neg } else { pos };
+    // Either side covers the flat tet. Take the one with more faces free to become
+    // triangles (faces of no other tet): a boundary wedge whose other side lies on the
+    // neighbouring tets would otherwise leave no sheet, and its volume would be lost.
+    let free = |side: &[usize]| {
+        side.iter()
+            .filter(|&&k| {
+                let f = FACES[k].map(|i| tt[i]);
+                ed.face_tet_count(f[0], f[1], f[2]) == 1 && !ed.has_tri(f)
+            })
+            .count()
+    };
+    let (fp, fn_) = (free(&pos), free(&neg));
+    let cover = if fn_ > fp || (fn_ == fp && neg.len() > pos.len()) {
+        neg
+    } else {
+        pos
+    };
     ed.remove_tet(t);
     let mut added = 0;
     for k in cover {
@@ -39,6 +58,7 @@ pub fn flatten_tet(ed: &mut MeshEditor, t: u32) -> usize {
             added += 1;
         }
     }
+    ed.settle_thickness(&tt);
     added
 }
 
@@ -62,6 +82,7 @@ pub fn thin_triangle(ed: &mut MeshEditor, f: u32) -> usize {
             added += 1;
         }
     }
+    ed.settle_thickness(&ff);
     added
 }
 
@@ -78,5 +99,6 @@ pub fn rupture_triangle(ed: &mut MeshEditor, f: u32) -> usize {
             added += 1;
         }
     }
+    ed.settle_thickness(&ff);
     added
 }

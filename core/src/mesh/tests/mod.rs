@@ -1,0 +1,3 @@
+//! Regression tests of the remesher's operations, named after what broke.
+
+mod volume_through_operations;

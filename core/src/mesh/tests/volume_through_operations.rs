@@ -1,0 +1,266 @@
+//! The measured volume Σ W_n (after the thickness update) through single operations on a
+//! consistent state (m = ρ W_n everywhere). Each test is a leak the 10,000-step soak
+//! (`remesh-soak`) found by booking its volume change per operation kind
+//! (`core/examples/soak_volume_probe.rs`).
+
+use glam::DVec3;
+
+use crate::complex::Complex;
+use crate::complex::volumes::ElementGeometry;
+use crate::complex::{ControlVolumes, DofMap, Incidence};
+use crate::mesh::editor::MeshEditor;
+use crate::mesh::quality::tet_volume;
+use crate::mesh::split_edge::split_edge;
+use crate::mesh::transitions::flatten_tet;
+
+const RHO: f64 = 1000.0;
+
+/// Σ W_n after the thickness update (λ ≥ 0), on a copy.
+fn measured(c: &Complex) -> f64 {
+    let mut c = c.clone();
+    let inc = Incidence::new(&c);
+    let geo = ElementGeometry::new(&c).expect("geometry");
+    let dofs = DofMap::new(&c, &inc);
+    let mut cv = ControlVolumes::new(&c, &inc, &geo, &dofs);
+    cv.update_thickness(&mut c, &inc, &geo, &dofs, 0.0);
+    cv.total_volume()
+}
+
+fn add(c: &mut Complex, x: [f64; 3]) -> u32 {
+    c.particles.push(
+        DVec3::from_array(x) * 0.01,
+        DVec3::ZERO,
+        1.0,
+        RHO,
+        0.0,
+        0.0,
+        0.01,
+        0,
+    )
+}
+
+/// Per particle: (tet share, triangle area share) of Eq. 4.
+fn shares(c: &Complex) -> Vec<(f64, f64)> {
+    let p = &c.particles.x;
+    let mut s = vec![(0.0, 0.0); c.particles.len()];
+    for t in &c.tets {
+        let v = tet_volume(t.map(|i| p[i as usize])).abs();
+        for &i in t {
+            s[i as usize].0 += v / 4.0;
+        }
+    }
+    for f in &c.tris {
+        let a = 0.5
+            * (p[f[1] as usize] - p[f[0] as usize])
+                .cross(p[f[2] as usize] - p[f[0] as usize])
+                .length();
+        for &i in f {
+            s[i as usize].1 += a / 3.0;
+        }
+    }
+    s
+}
+
+/// Gives every particle the mass of its volume with sheet thickness `lam(i)`, and sets
+/// the thickness attribute to `stale` (as an advection or a flattening leaves it).
+fn make_consistent(c: &mut Complex, lam: &dyn Fn(u32) -> f64, stale: f64) {
+    for (i, (v, a)) in shares(c).into_iter().enumerate() {
+        c.particles.mass[i] = RHO * (v + lam(i as u32) * a);
+        c.particles.thickness[i] = stale;
+    }
+}
+
+/// Two tets (0, 1, 2, 3) and (0, 3, 2, 5) sharing a face, with a free triangle (0, 1, 4)
+/// on the edge to split: particle 0 has much of its tet volume away from edge (0, 1).
+fn tets_with_fin() -> Complex {
+    let mut c = Complex::default();
+    for x in [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.5, -1.0, -0.3],
+        [-1.0, 0.4, 0.4],
+    ] {
+        add(&mut c, x);
+    }
+    for mut t in [[0u32, 1, 2, 3], [0, 3, 2, 5]] {
+        if tet_volume(t.map(|i| c.particles.x[i as usize])) < 0.0 {
+            t.swap(2, 3);
+        }
+        c.tets.push(t);
+    }
+    c.tris.push([0, 1, 4]);
+    c
+}
+
+/// Regression: a split read the thickness attribute as it stood, which after an advection
+/// (or a flattening) is not the one the particle's mass implies. With a stale λ far above
+/// the true one, endpoint 0 gave the midpoint half its mass, as if its sheet held most of
+/// its volume; what it kept was less than ρ × its tet share, the thickness update could not
+/// take volume back from the tets (λ ≥ 0), and volume was made. The thickness is now
+/// settled first.
+#[test]
+fn split_with_a_stale_thickness_keeps_the_volume() {
+    let mut c = tets_with_fin();
+    make_consistent(&mut c, &|_| 1e-5, 5e-2);
+    let before = measured(&c);
+    let mut ed = MeshEditor::new(c);
+    split_edge(&mut ed, 0, 1);
+    let (c, _) = ed.finish();
+    let after = measured(&c);
+    assert!(
+        ((after - before) / before).abs() <= 1e-12,
+        "volume {before:e} -> {after:e} m³"
+    );
+}
+
+/// Two separate tets whose vertices 0 and 1 also hold a free triangle (0, 1, 2) that
+/// carries no volume at 1 (its tet alone holds its mass); the sheet is `lam_at_0` thick at
+/// 0 and 0.3 mm at 2.
+fn zero_thickness_sheet(lam_at_0: f64) -> Complex {
+    let mut c = Complex::default();
+    for x in [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.5, 1.0, 0.0],
+        [-0.5, -0.5, -0.5],
+        [0.0, -1.0, -0.3],
+        [-1.0, 0.0, -0.3],
+        [1.5, -0.5, -0.5],
+        [1.0, -1.0, -0.3],
+        [2.0, 0.0, -0.3],
+    ] {
+        add(&mut c, x);
+    }
+    c.tets.push([0, 3, 4, 5]);
+    c.tets.push([1, 6, 7, 8]);
+    for t in &mut c.tets {
+        let p = t.map(|i| c.particles.x[i as usize]);
+        if tet_volume(p) < 0.0 {
+            t.swap(2, 3);
+        }
+    }
+    c.tris.push([0, 1, 2]);
+    make_consistent(
+        &mut c,
+        &|i| match i {
+            0 => lam_at_0,
+            2 => 3e-4,
+            _ => 0.0,
+        },
+        0.0,
+    );
+    c
+}
+
+/// Regression: splitting a sheet edge whose endpoints carry no sheet volume (λ = 0: their
+/// tets hold all their mass) took half of each endpoint's mass into the midpoint by the
+/// area measure; that mass left the tets, where it held no volume, and became sheet volume.
+/// One such split made 1.2e-4 of the soak ball's volume. The midpoint now takes
+/// [`super::super::split_edge::ZERO_THICKNESS_MASS_FRACTION`] of that: at most 0.1 % of the
+/// endpoints' volume is made.
+#[test]
+fn split_of_a_zero_thickness_sheet_edge_makes_almost_no_volume() {
+    let c = zero_thickness_sheet(0.0);
+    let w01 = shares(&c)[0].0 + shares(&c)[1].0;
+    let before = measured(&c);
+    let mut ed = MeshEditor::new(c);
+    split_edge(&mut ed, 0, 1);
+    let (c, _) = ed.finish();
+    let made = measured(&c) - before;
+    assert!(
+        made.abs() <= 1e-3 * w01,
+        "the split made {made:e} m³ against the endpoints' {w01:e} m³"
+    );
+}
+
+/// Regression: with sheet volume at one endpoint only, the other (λ = 0) gave the
+/// midpoint mass by the area measure too, making volume. It now gives nothing, and the
+/// volume is exact.
+#[test]
+fn split_takes_nothing_from_an_endpoint_without_sheet_volume() {
+    let c = zero_thickness_sheet(2e-4);
+    let before = measured(&c);
+    let mut ed = MeshEditor::new(c);
+    split_edge(&mut ed, 0, 1);
+    let (c, _) = ed.finish();
+    let after = measured(&c);
+    assert!(
+        ((after - before) / before).abs() <= 1e-12,
+        "volume {before:e} -> {after:e} m³"
+    );
+}
+
+/// Outward faces of a positively oriented tet, face k opposite vertex k (as in
+/// `transitions`).
+const FACES: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
+
+/// A quad-like sliver (0, 1, 2, 3) with a neighbour tet on each face of one of its two
+/// sides (`side` 0 or 1, split by the normal of its largest face), the other side free.
+fn sliver_with_neighbours_on(side: usize) -> Complex {
+    let mut c = Complex::default();
+    for x in [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.02],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.05],
+    ] {
+        add(&mut c, x);
+    }
+    let mut t = [0u32, 1, 2, 3];
+    let pos = |t: &[u32; 4], c: &Complex| t.map(|i| c.particles.x[i as usize]);
+    if tet_volume(pos(&t, &c)) < 0.0 {
+        t.swap(2, 3);
+    }
+    let p = pos(&t, &c);
+    let normals: Vec<DVec3> = FACES
+        .iter()
+        .map(|f| (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]))
+        .collect();
+    let big = (0..4)
+        .max_by(|&i, &j| normals[i].length().total_cmp(&normals[j].length()))
+        .unwrap();
+    let sides: [Vec<usize>; 2] = {
+        let (a, b): (Vec<usize>, Vec<usize>) =
+            (0..4).partition(|&k| normals[k].dot(normals[big]) > 0.0);
+        [a, b]
+    };
+    c.tets.push(t);
+    for &k in &sides[side] {
+        let f = FACES[k].map(|i| t[i]);
+        let centre = f.iter().map(|&i| c.particles.x[i as usize]).sum::<DVec3>() / 3.0;
+        let apex = centre + normals[k].normalize() * 0.006;
+        let a = add(&mut c, (apex / 0.01).to_array());
+        // The outward normal of face k points at the apex: (f0, f1, f2, apex) is positive.
+        c.tets.push([f[0], f[1], f[2], a]);
+    }
+    for tt in &c.tets {
+        assert!(tet_volume(pos(tt, &c)) > 0.0, "test tet {tt:?} inverted");
+    }
+    make_consistent(&mut c, &|_| 0.0, 0.0);
+    c
+}
+
+/// Regression: a flat boundary wedge took the larger side of its faces as the sheet it
+/// becomes, even where those faces lie on the neighbouring tets (and so cannot be free
+/// triangles): no triangle was made, its vertices stayed tet-only and its volume was lost
+/// (−3.7e-4 of the soak ball over 1,000 steps at 16 cells). It now takes the side whose
+/// faces are free; the volume moves into the sheet exactly, whichever side the neighbours
+/// are on.
+#[test]
+fn flattening_a_wedge_keeps_its_volume_whichever_side_is_free() {
+    for side in 0..2 {
+        let c = sliver_with_neighbours_on(side);
+        let before = measured(&c);
+        let mut ed = MeshEditor::new(c);
+        let added = flatten_tet(&mut ed, 0);
+        let (c, _) = ed.finish();
+        let after = measured(&c);
+        assert_eq!(added, 2, "neighbours on side {side}: triangles made");
+        assert!(
+            ((after - before) / before).abs() <= 1e-12,
+            "neighbours on side {side}: volume {before:e} -> {after:e} m³"
+        );
+    }
+}
