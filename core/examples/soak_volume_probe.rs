@@ -154,24 +154,24 @@ fn main() {
                         (gx.1 - lastgx.1) / v0,
                         (gx.0 + gx.1 - lastgx.0 - lastgx.1) / v0
                     );
-                    for i in 0..pp.len() {
+                    for (i, now) in pp.iter().enumerate() {
                         let before = lastpp.get(i).copied().unwrap_or((0.0, 0.0, 0.0, false));
-                        if (pp[i].1 - before.1).abs() > 1e-12
-                            || (pp[i].0 - before.0).abs() > 1e-12
+                        if (now.1 - before.1).abs() > 1e-12
+                            || (now.0 - before.0).abs() > 1e-12
                             || i >= lastpp.len()
                         {
                             let m = ed.complex.particles.mass[i] / 1000.0;
                             println!(
                                 "   p{i}: share {:.3e}->{:.3e} codim {:.3e}->{:.3e} (m/rho now {:.3e}) lam {:.2e}->{:.2e} {}->{} tris {} segs {} tets {}",
                                 before.0,
-                                pp[i].0,
+                                now.0,
                                 before.1,
-                                pp[i].1,
+                                now.1,
                                 m,
                                 before.2,
-                                pp[i].2,
+                                now.2,
                                 before.3,
-                                pp[i].3,
+                                now.3,
                                 ed.tris_of(i as u32).len(),
                                 ed.segs_of(i as u32).len(),
                                 ed.tets_of(i as u32).len()
