@@ -6,7 +6,8 @@
 //!
 //! Environment: `SOURCES=1,2` keeps only those sources (0-based); `CFL=…` and `MAXDT=…`
 //! override the scene; `NOREMESH=1` turns remeshing off; `TEND=…` stops early; `EVERY=n`
-//! prints every n-th step; `QUICK=1` runs the quick variant; `CASE=1` runs the
+//! prints every n-th step; `VOL=1` adds the volume error of `pour-codims` to each printed
+//! step (`OPS=1` also the remesh operations since the last printed step); `QUICK=1` runs the quick variant; `CASE=1` runs the
 //! `pour-codims` verification case instead and prints its figures.
 use furrow_core::complex::volumes::ElementGeometry;
 use furrow_core::mesh::quality::{tet_min_altitude, tet_quality, tri_min_altitude};
@@ -60,6 +61,7 @@ fn main() {
     println!("remesh: {:?}", sim.settings.remesh.is_some());
     // From this step on, no volume correction (to isolate its part in a failure).
     let vc_off_from: u64 = env("VCOFF").unwrap_or(u64::MAX);
+    let mut last_ops = sim.remesh_report;
     while sim.time < t_end * (1.0 - 1e-12) {
         if sim.step_index >= vc_off_from {
             sim.settings.volume_correction = 0.0;
@@ -74,6 +76,36 @@ fn main() {
                 .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
         let detailed = sim.step_index >= detail_from;
         if sim.step_index % every == 0 || r.is_err() || detailed {
+            // VOL=1: the volume error |Σ W − Σ m/ρ| / Σ m/ρ the `pour-codims` case checks.
+            let drift = if std::env::var("VOL").is_ok() && r.is_ok() {
+                let w = sim.volume().unwrap_or(f64::NAN);
+                let q = &sim.complex.particles;
+                let mv: f64 = q.mass.iter().zip(&q.density).map(|(m, r)| m / r).sum();
+                format!(" drift {:+.2e}", (w - mv) / mv)
+            } else {
+                String::new()
+            };
+            let ops = if std::env::var("OPS").is_ok() {
+                let r = sim.remesh_report;
+                let d = |a: usize, b: usize| a - b;
+                let o = last_ops;
+                last_ops = r;
+                format!(
+                    " ops split {} coll {} snap {} flip {} flat {} thin {} drop {} clean {}",
+                    d(r.splits, o.splits),
+                    d(r.collapses, o.collapses),
+                    d(r.snaps, o.snaps),
+                    d(r.flips, o.flips),
+                    d(r.tets_flattened, o.tets_flattened),
+                    d(r.triangles_thinned, o.triangles_thinned),
+                    d(r.droplets, o.droplets),
+                    d(r.cleaned, o.cleaned)
+                )
+            } else {
+                String::new()
+            };
+            let drift = drift + &ops;
+            let p = &sim.complex.particles;
             let (_, nt, nf, ns, np) = sim.complex.counts(&sim.topology().incidence);
             let pr: Vec<String> = stats
                 .solves
@@ -88,7 +120,7 @@ fn main() {
                 })
                 .collect();
             println!(
-                "step {} t {:.5} dt {:.2e} n {} tets {} tris {} segs {} pts {} vmax {:.3} (p{} mat {}) {}",
+                "step {} t {:.5} dt {:.2e} n {} tets {} tris {} segs {} pts {} vmax {:.3} (p{} mat {}){} {}",
                 sim.step_index,
                 sim.time,
                 r.as_ref().copied().unwrap_or(f64::NAN),
@@ -100,6 +132,7 @@ fn main() {
                 vmax,
                 imax,
                 p.material.get(imax).copied().unwrap_or(0),
+                drift,
                 pr.join(" ")
             );
         }
