@@ -2,7 +2,10 @@
 //! pour a shear-thinning, a shear-thickening and a Bingham fluid onto spheres while their
 //! outlets narrow from a volume to a sheet to a filament. Checks: tets, triangles and
 //! segments are each present at some frame; mass exact (Σ m = emitted, 1e-12 relative);
-//! volume drift |Σ W_n − Σ m/ρ| / Σ m/ρ ≤ 0.5 % at every frame.
+//! volume drift |Σ W_n − Σ m/ρ| / Σ m/ρ ≤ 0.5 % at every frame (the frames of `stats.jsonl`,
+//! as the issue states it). The largest drift after any step is reported beside it: snaps
+//! and landings make transients between frames that the volume correction removes within
+//! some ten steps.
 //!
 //! The full case runs the scene as shipped; the quick one keeps the thinning source only,
 //! with a coarser spacing and the outlet schedule compressed into 0.15 s.
@@ -20,8 +23,10 @@ pub struct PourRun {
     pub counts: Vec<(f64, usize, usize, usize, usize)>,
     /// Largest relative mass error.
     pub mass_error: f64,
-    /// Largest relative volume drift.
+    /// Largest relative volume drift at a frame (what the case checks).
     pub volume_drift: f64,
+    /// Largest relative volume drift after any step (reported: transients between frames).
+    pub volume_drift_steps: f64,
     /// Remeshing seconds / step seconds.
     pub remesh_share: f64,
     /// Steps.
@@ -58,6 +63,14 @@ pub fn run_pour(quick: bool) -> Result<PourRun, String> {
         let t_frame = (frame as f64 * interval).min(duration);
         while sim.time < t_frame * (1.0 - 1e-12) {
             sim.step(t_frame - sim.time).map_err(|e| e.to_string())?;
+            let volume = sim.volume().map_err(|e| e.to_string())?;
+            let p = &sim.complex.particles;
+            let mass_volume: f64 = p.mass.iter().zip(&p.density).map(|(m, r)| m / r).sum();
+            if mass_volume > 0.0 {
+                run.volume_drift_steps = run
+                    .volume_drift_steps
+                    .max((volume - mass_volume).abs() / mass_volume);
+            }
         }
         let volume = sim.volume().map_err(|e| e.to_string())?;
         let p = &sim.complex.particles;
@@ -105,7 +118,8 @@ pub fn case(quick: bool) -> Vec<CaseResult> {
             };
             let detail = format!(
                 "{} frames, {} steps; most tets {}, triangles {}, segments {}, points {}; mass \
-                 error {:.1e}; volume drift {:.2e} (≤ 5e-3); remeshing {:.1} % of step time",
+                 error {:.1e}; volume drift {:.2e} at the frames (≤ 5e-3), {:.2e} after any \
+                 step (reported); remeshing {:.1} % of step time",
                 run.counts.len(),
                 run.steps,
                 max(|c| c.1),
@@ -114,6 +128,7 @@ pub fn case(quick: bool) -> Vec<CaseResult> {
                 max(|c| c.4),
                 run.mass_error,
                 run.volume_drift,
+                run.volume_drift_steps,
                 100.0 * run.remesh_share
             );
             let all = any(0) && any(1) && any(2) && run.mass_error <= 1e-12;
