@@ -8,7 +8,10 @@
 //! edge, then flattening of what is still flat); cap triangles to segments; cleanup
 //! (maximality and duplicates). Every operation is local, edits go through
 //! [`editor::MeshEditor`], and particle attributes change only through the mutation path of
-//! [`crate::complex::mutation`], which also records each particle's parents.
+//! [`crate::complex::mutation`], which also records each particle's parents. The pass first
+//! settles every sheet and filament particle's thickness to what its mass implies at the
+//! advected positions, and each operation settles the particles it touches
+//! ([`editor::MeshEditor::settle_thickness`]), so mass moves with the volume it stands for.
 //!
 //! ```
 //! use furrow_core::mesh::{remesh, RemeshSettings};
