@@ -6,7 +6,7 @@
 //! [`Particles::transfer`] (some mass moves between two particles) and
 //! [`Particles::retain`] (compaction). Each destructures [`Particles`] exhaustively, so an
 //! attribute added to the struct does not compile until it is handled here, and only here;
-//! quantities added by later layers go in [`Channel`]s, which these primitives blend without
+//! quantities added by later layers go in [`Channel`](super::Channel)s, which these primitives blend without
 //! knowing what they are.
 //!
 //! Blending rules (weights w_k are mass fractions, Σ w_k = 1):

@@ -6,7 +6,7 @@
 //! (other vertices of its triangles) with weights ∝ 1/|x_i − x_j|, a quarter weight for a
 //! neighbour that is itself under a fiber (allowed: a later sweep passes it on). Sweeps run
 //! in particle order and update masses in place (Gauss–Seidel), so the result is
-//! deterministic. Every move goes through [`Particles::transfer`] (mass and momentum exact,
+//! deterministic. Every move goes through [`Particles::transfer`](crate::complex::Particles::transfer) (mass and momentum exact,
 //! pigments and other attributes carried, parents recorded); each particle's thickness is
 //! then `m/(ρA)` with its own unchanged A — the thickness update of Eq. 4 at fixed positions.
 //!

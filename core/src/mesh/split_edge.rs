@@ -60,7 +60,7 @@ fn lost_fraction(ed: &MeshEditor, a: u32, b: u32) -> Option<f64> {
 
 /// Of the measure share of its edge's codimension, the fraction of mass the midpoint of a
 /// zero-thickness sheet or filament edge takes from each endpoint (see
-/// [`measure_fraction`]).
+/// `measure_fraction`).
 pub const ZERO_THICKNESS_MASS_FRACTION: f64 = 1e-3;
 
 /// Where neither endpoint has volume on the edge (a sheet or filament of zero thickness:
