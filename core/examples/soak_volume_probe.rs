@@ -3,13 +3,9 @@
 //! `cargo run --release -p furrow-core --example soak_volume_probe -- CELLS STEPS EVERY`
 use std::collections::BTreeMap;
 
-use furrow_core::complex::Complex;
 use furrow_core::mesh::editor::MeshEditor;
 use furrow_core::mesh::{RemeshSettings, remesh_observed};
-use furrow_core::scene::build::{ShapeAttributes, add_tet_ball};
 use furrow_core::verify::remesh_soak::measured_volume;
-use furrow_core::verify::smooth_field::SmoothField;
-use glam::DVec3;
 
 /// Σ W_n of the editor's live state, as `update_thickness` with no floor would leave it:
 /// tet-only particles their tet share, codimensional ones max(m/ρ, tet share), points m/ρ.
@@ -75,19 +71,7 @@ fn main() {
     let cells: usize = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(16);
     let steps: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
     let every: usize = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(100);
-    let radius = 0.05;
-    let h = 2.0 * radius / cells as f64;
-    let mut c = Complex::default();
-    let attr = ShapeAttributes {
-        material: 0,
-        density: 1000.0,
-        velocity: DVec3::ZERO,
-        temperature: 0.0,
-        length_scale: furrow_core::scene::spec::LATTICE_H * h,
-    };
-    add_tet_ball(&mut c, DVec3::ZERO, radius, cells, attr);
-    let dt = 2.0 * std::f64::consts::PI / 200.0;
-    let field = SmoothField::new(2015, 6, 2.0 * radius, 0.6 * radius, 1.0);
+    let (mut c, field, dt) = furrow_core::verify::remesh_soak::soak_start(cells, 2015);
     let settings = RemeshSettings::default();
     let v0 = measured_volume(&mut c, 0.0).unwrap();
     // kind -> (count, signed sum, abs sum) of relative volume changes.

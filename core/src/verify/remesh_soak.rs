@@ -47,6 +47,28 @@ pub struct SoakRun {
     pub counts: (usize, usize, usize, usize),
 }
 
+/// The soak's start: a tet ball of radius 5 cm, `cells` lattice cells across, the reversible
+/// random flow of `seed` (period 200 steps) and the step Δt.
+pub fn soak_start(cells: usize, seed: u64) -> (Complex, SmoothField, f64) {
+    let radius = 0.05;
+    let h = 2.0 * radius / cells as f64;
+    let mut c = Complex::default();
+    let attr = ShapeAttributes {
+        material: 0,
+        density: 1000.0,
+        velocity: DVec3::ZERO,
+        temperature: 0.0,
+        length_scale: crate::scene::spec::LATTICE_H * h,
+    };
+    add_tet_ball(&mut c, DVec3::ZERO, radius, cells, attr);
+    let period_steps = 200.0;
+    let omega = 1.0;
+    let dt = 2.0 * std::f64::consts::PI / omega / period_steps;
+    // Peak displacement speed/ω ≈ 0.6 R: strong stretching, bounded.
+    let field = SmoothField::new(seed, 6, 2.0 * radius, 0.6 * radius * omega, omega);
+    (c, field, dt)
+}
+
 /// Runs the soak: a ball of `cells` lattice cells across its diameter (radius 5 cm),
 /// `steps` steps of RK4 advection in the reversible field (period 200 steps) plus one
 /// remesh pass each.
@@ -62,23 +84,8 @@ pub fn run_soak_reporting(
     seed: u64,
     progress: &mut dyn FnMut(usize, &SoakRun),
 ) -> SoakRun {
-    let radius = 0.05;
-    let h = 2.0 * radius / cells as f64;
-    let mut c = Complex::default();
-    let attr = ShapeAttributes {
-        material: 0,
-        density: 1000.0,
-        velocity: DVec3::ZERO,
-        temperature: 0.0,
-        length_scale: crate::scene::spec::LATTICE_H * h,
-    };
-    add_tet_ball(&mut c, DVec3::ZERO, radius, cells, attr);
+    let (mut c, field, dt) = soak_start(cells, seed);
     let particles = c.particles.len();
-    let period_steps = 200.0;
-    let omega = 1.0;
-    let dt = 2.0 * std::f64::consts::PI / omega / period_steps;
-    // Peak displacement speed/ω ≈ 0.6 R: strong stretching, bounded.
-    let field = SmoothField::new(seed, 6, 2.0 * radius, 0.6 * radius * omega, omega);
     let settings = RemeshSettings::default();
     let mass0 = c.particles.total_mass();
     let mut run = SoakRun {

@@ -26,6 +26,15 @@ fn measured(c: &Complex) -> f64 {
     cv.total_volume()
 }
 
+/// The measured volume before and after `op` edits `c`.
+fn volume_through(c: Complex, op: impl FnOnce(&mut MeshEditor)) -> (f64, f64) {
+    let before = measured(&c);
+    let mut ed = MeshEditor::new(c);
+    op(&mut ed);
+    let (c, _) = ed.finish();
+    (before, measured(&c))
+}
+
 fn add(c: &mut Complex, x: [f64; 3]) -> u32 {
     c.particles.push(
         DVec3::from_array(x) * 0.01,
@@ -104,11 +113,9 @@ fn tets_with_fin() -> Complex {
 fn split_with_a_stale_thickness_keeps_the_volume() {
     let mut c = tets_with_fin();
     make_consistent(&mut c, &|_| 1e-5, 5e-2);
-    let before = measured(&c);
-    let mut ed = MeshEditor::new(c);
-    split_edge(&mut ed, 0, 1);
-    let (c, _) = ed.finish();
-    let after = measured(&c);
+    let (before, after) = volume_through(c, |ed| {
+        split_edge(ed, 0, 1);
+    });
     assert!(
         ((after - before) / before).abs() <= 1e-12,
         "volume {before:e} -> {after:e} m³"
@@ -164,11 +171,10 @@ fn zero_thickness_sheet(lam_at_0: f64) -> Complex {
 fn split_of_a_zero_thickness_sheet_edge_makes_almost_no_volume() {
     let c = zero_thickness_sheet(0.0);
     let w01 = shares(&c)[0].0 + shares(&c)[1].0;
-    let before = measured(&c);
-    let mut ed = MeshEditor::new(c);
-    split_edge(&mut ed, 0, 1);
-    let (c, _) = ed.finish();
-    let made = measured(&c) - before;
+    let (before, after) = volume_through(c, |ed| {
+        split_edge(ed, 0, 1);
+    });
+    let made = after - before;
     assert!(
         made.abs() <= 1e-3 * w01,
         "the split made {made:e} m³ against the endpoints' {w01:e} m³"
@@ -180,12 +186,9 @@ fn split_of_a_zero_thickness_sheet_edge_makes_almost_no_volume() {
 /// volume is exact.
 #[test]
 fn split_takes_nothing_from_an_endpoint_without_sheet_volume() {
-    let c = zero_thickness_sheet(2e-4);
-    let before = measured(&c);
-    let mut ed = MeshEditor::new(c);
-    split_edge(&mut ed, 0, 1);
-    let (c, _) = ed.finish();
-    let after = measured(&c);
+    let (before, after) = volume_through(zero_thickness_sheet(2e-4), |ed| {
+        split_edge(ed, 0, 1);
+    });
     assert!(
         ((after - before) / before).abs() <= 1e-12,
         "volume {before:e} -> {after:e} m³"
@@ -251,12 +254,10 @@ fn sliver_with_neighbours_on(side: usize) -> Complex {
 #[test]
 fn flattening_a_wedge_keeps_its_volume_whichever_side_is_free() {
     for side in 0..2 {
-        let c = sliver_with_neighbours_on(side);
-        let before = measured(&c);
-        let mut ed = MeshEditor::new(c);
-        let added = flatten_tet(&mut ed, 0);
-        let (c, _) = ed.finish();
-        let after = measured(&c);
+        let mut added = 0;
+        let (before, after) = volume_through(sliver_with_neighbours_on(side), |ed| {
+            added = flatten_tet(ed, 0);
+        });
         assert_eq!(added, 2, "neighbours on side {side}: triangles made");
         assert!(
             ((after - before) / before).abs() <= 1e-12,
