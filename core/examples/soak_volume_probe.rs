@@ -16,26 +16,9 @@ fn editor_volume(ed: &MeshEditor) -> f64 {
 
 /// (Σ tet shares, Σ over codimensional particles and points of W − tet share).
 fn editor_split(ed: &MeshEditor) -> (f64, f64) {
-    let c = &ed.complex;
-    let (mut g, mut x) = (0.0, 0.0);
-    for i in 0..ed.len() as u32 {
-        if ed.is_dead(i) {
-            continue;
-        }
-        let share: f64 = ed
-            .tets_of(i)
-            .iter()
-            .map(|&t| ed.tet_volume(c.tets[t as usize]).abs() / 4.0)
-            .sum();
-        let m_rho = c.particles.mass[i as usize] / c.particles.density[i as usize];
-        g += share;
-        if ed.is_point(i) {
-            x += m_rho;
-        } else if !ed.tris_of(i).is_empty() || !ed.segs_of(i).is_empty() {
-            x += share.max(m_rho) - share;
-        }
-    }
-    (g, x)
+    per_particle(ed)
+        .iter()
+        .fold((0.0, 0.0), |(g, x), p| (g + p.0, x + p.1))
 }
 
 /// Per particle: (tet share, codim volume max(0, m/ρ − share) or m/ρ for a point, λ, codim?).

@@ -290,18 +290,7 @@ impl MeshEditor {
             if self.tris_of(i).is_empty() && self.segs_of(i).is_empty() {
                 continue;
             }
-            let (mut share, mut b, mut l) = (0.0, 0.0, 0.0);
-            for &t in self.tets_of(i) {
-                share += self.tet_volume(self.complex.tets[t as usize]).abs() / 4.0;
-            }
-            for &f in self.tris_of(i) {
-                let [p, q, r] = self.complex.tris[f as usize];
-                b += 0.5 * self.edge(p, q).cross(self.edge(p, r)).length() / 3.0;
-            }
-            for &sg in self.segs_of(i) {
-                let [p, q] = self.complex.segs[sg as usize];
-                l += self.edge(p, q).length() / 2.0;
-            }
+            let (share, b, l) = self.measure_shares(i);
             let pt = &mut self.complex.particles;
             let c = share - pt.mass[i as usize] / pt.density[i as usize];
             let lam =
@@ -343,6 +332,13 @@ impl MeshEditor {
     /// particle gives more than three quarters of its mass. The group's thickness is settled
     /// afterwards ([`MeshEditor::settle_thickness`]).
     pub fn rebalance(&mut self, group: &[(u32, f64)]) {
+        self.move_mass_to_densities(group);
+        let vs: Vec<u32> = group.iter().map(|&(v, _)| v).collect();
+        self.settle_thickness(&vs);
+    }
+
+    /// The mass moves of [`MeshEditor::rebalance`].
+    fn move_mass_to_densities(&mut self, group: &[(u32, f64)]) {
         let live: Vec<(u32, f64)> = group
             .iter()
             .copied()
@@ -356,8 +352,6 @@ impl MeshEditor {
         let total: f64 = live.iter().map(|&(v, _)| mass(self, v)).sum();
         let sum_want: f64 = want.iter().sum();
         if !(sum_want > 0.0) {
-            let vs: Vec<u32> = group.iter().map(|&(v, _)| v).collect();
-            self.settle_thickness(&vs);
             return;
         }
         let k = total / sum_want;
@@ -382,8 +376,6 @@ impl MeshEditor {
                 budget[d] -= amount;
             }
         }
-        let vs: Vec<u32> = group.iter().map(|&(v, _)| v).collect();
-        self.settle_thickness(&vs);
     }
 
     /// Control volume W_n of Eq. 4 of particle `i` from its live elements and its current
@@ -394,19 +386,26 @@ impl MeshEditor {
             return p.mass[i as usize] / p.density[i as usize];
         }
         let lam = p.thickness[i as usize];
-        let mut w = 0.0;
+        let (v, a, l) = self.measure_shares(i);
+        v + lam * a + 0.25 * std::f64::consts::PI * lam * lam * l
+    }
+
+    /// Particle `i`'s shares of its live elements' measures (Eq. 4): (Σ V_t/4, Σ A_f/3,
+    /// Σ L_s/2), so that W_n = tet share + λ area share + (π/4) λ² length share.
+    fn measure_shares(&self, i: u32) -> (f64, f64, f64) {
+        let (mut v, mut a, mut l) = (0.0, 0.0, 0.0);
         for &t in self.tets_of(i) {
-            w += self.tet_volume(self.complex.tets[t as usize]).abs() / 4.0;
+            v += self.tet_volume(self.complex.tets[t as usize]).abs() / 4.0;
         }
         for &f in self.tris_of(i) {
-            let [a, b, c] = self.complex.tris[f as usize];
-            w += lam * 0.5 * self.edge(a, b).cross(self.edge(a, c)).length() / 3.0;
+            let [p, q, r] = self.complex.tris[f as usize];
+            a += 0.5 * self.edge(p, q).cross(self.edge(p, r)).length() / 3.0;
         }
-        for &s in self.segs_of(i) {
-            let [a, b] = self.complex.segs[s as usize];
-            w += 0.25 * std::f64::consts::PI * lam * lam * self.edge(a, b).length() / 2.0;
+        for &sg in self.segs_of(i) {
+            let [p, q] = self.complex.segs[sg as usize];
+            l += self.edge(p, q).length() / 2.0;
         }
-        w
+        (v, a, l)
     }
 
     /// Live tets containing both `a` and `b`.

@@ -13,7 +13,22 @@ use glam::DVec3;
 use super::editor::MeshEditor;
 
 /// Outward faces of a positively oriented tet, face k opposite vertex k.
-const FACES: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
+pub(crate) const FACES: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
+
+/// The two sides of a flat tet at `p` (positively oriented): its faces (indices into
+/// [`FACES`]) split by whether their outward normal agrees with the largest face's.
+pub(crate) fn cover_sides(p: [DVec3; 4]) -> [Vec<usize>; 2] {
+    let normals: Vec<DVec3> = FACES
+        .iter()
+        .map(|f| (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]))
+        .collect();
+    let big = (0..4)
+        .max_by(|&i, &j| normals[i].length().total_cmp(&normals[j].length()))
+        .expect("four faces");
+    let (pos, neg): (Vec<usize>, Vec<usize>) =
+        (0..4).partition(|&k| normals[k].dot(normals[big]) > 0.0);
+    [pos, neg]
+}
 
 /// Replaces tet `t` by a cover of its faces projected on the plane of its largest face (2
 /// faces for a quad-like sliver, 3 for a cap over an interior vertex): the side with more
@@ -23,15 +38,7 @@ pub fn flatten_tet(ed: &mut MeshEditor, t: u32) -> usize {
     let tt = ed.complex.tets[t as usize];
     let x0 = ed.x(tt[0]);
     let p: [DVec3; 4] = tt.map(|v| x0 + ed.edge(tt[0], v));
-    let normals: Vec<DVec3> = FACES
-        .iter()
-        .map(|f| (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]))
-        .collect();
-    let big = (0..4)
-        .max_by(|&i, &j| normals[i].length().total_cmp(&normals[j].length()))
-        .expect("four faces");
-    let axis = normals[big];
-    let (pos, neg): (Vec<usize>, Vec<usize>) = (0..4).partition(|&k| normals[k].dot(axis) > 0.0);
+    let [pos, neg] = cover_sides(p);
     // Either side covers the flat tet. Take the one with more faces free to become
     // triangles (faces of no other tet): a boundary wedge whose other side lies on the
     // neighbouring tets would otherwise leave no sheet, and its volume would be lost.

@@ -11,7 +11,7 @@ use crate::complex::{ControlVolumes, DofMap, Incidence};
 use crate::mesh::editor::MeshEditor;
 use crate::mesh::quality::tet_volume;
 use crate::mesh::split_edge::split_edge;
-use crate::mesh::transitions::flatten_tet;
+use crate::mesh::transitions::{FACES, cover_sides, flatten_tet};
 
 const RHO: f64 = 1000.0;
 
@@ -195,10 +195,6 @@ fn split_takes_nothing_from_an_endpoint_without_sheet_volume() {
     );
 }
 
-/// Outward faces of a positively oriented tet, face k opposite vertex k (as in
-/// `transitions`).
-const FACES: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
-
 /// A quad-like sliver (0, 1, 2, 3) with a neighbour tet on each face of one of its two
 /// sides (`side` 0 or 1, split by the normal of its largest face), the other side free.
 fn sliver_with_neighbours_on(side: usize) -> Complex {
@@ -216,24 +212,13 @@ fn sliver_with_neighbours_on(side: usize) -> Complex {
     if tet_volume(pos(&t, &c)) < 0.0 {
         t.swap(2, 3);
     }
-    let p = pos(&t, &c);
-    let normals: Vec<DVec3> = FACES
-        .iter()
-        .map(|f| (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]))
-        .collect();
-    let big = (0..4)
-        .max_by(|&i, &j| normals[i].length().total_cmp(&normals[j].length()))
-        .unwrap();
-    let sides: [Vec<usize>; 2] = {
-        let (a, b): (Vec<usize>, Vec<usize>) =
-            (0..4).partition(|&k| normals[k].dot(normals[big]) > 0.0);
-        [a, b]
-    };
+    let sides = cover_sides(pos(&t, &c));
     c.tets.push(t);
     for &k in &sides[side] {
         let f = FACES[k].map(|i| t[i]);
         let centre = f.iter().map(|&i| c.particles.x[i as usize]).sum::<DVec3>() / 3.0;
-        let apex = centre + normals[k].normalize() * 0.006;
+        let [p0, p1, p2] = f.map(|i| c.particles.x[i as usize]);
+        let apex = centre + (p1 - p0).cross(p2 - p0).normalize() * 0.006;
         let a = add(&mut c, (apex / 0.01).to_array());
         // The outward normal of face k points at the apex: (f0, f1, f2, apex) is positive.
         c.tets.push([f[0], f[1], f[2], a]);
