@@ -385,13 +385,27 @@ impl MeshEditor {
         if self.is_point(i) {
             return p.mass[i as usize] / p.density[i as usize];
         }
+        // Summed element by element, as the goldens' brush runs were made (a reordered sum
+        // rounds differently, and those runs are chaotic).
         let lam = p.thickness[i as usize];
-        let (v, a, l) = self.measure_shares(i);
-        v + lam * a + 0.25 * std::f64::consts::PI * lam * lam * l
+        let mut w = 0.0;
+        for &t in self.tets_of(i) {
+            w += self.tet_volume(self.complex.tets[t as usize]).abs() / 4.0;
+        }
+        for &f in self.tris_of(i) {
+            let [a, b, c] = self.complex.tris[f as usize];
+            w += lam * 0.5 * self.edge(a, b).cross(self.edge(a, c)).length() / 3.0;
+        }
+        for &s in self.segs_of(i) {
+            let [a, b] = self.complex.segs[s as usize];
+            w += 0.25 * std::f64::consts::PI * lam * lam * self.edge(a, b).length() / 2.0;
+        }
+        w
     }
 
     /// Particle `i`'s shares of its live elements' measures (Eq. 4): (Σ V_t/4, Σ A_f/3,
-    /// Σ L_s/2), so that W_n = tet share + λ area share + (π/4) λ² length share.
+    /// Σ L_s/2), so that W_n = tet share + λ area share + (π/4) λ² length share (the
+    /// thickness solve's coefficients).
     fn measure_shares(&self, i: u32) -> (f64, f64, f64) {
         let (mut v, mut a, mut l) = (0.0, 0.0, 0.0);
         for &t in self.tets_of(i) {
