@@ -1,7 +1,10 @@
 //! Diagnostic: steps the Huppert scene and prints, per step, Δt, counts, the centre height,
 //! the front and the remesh report.
 //! `cargo run --release -p furrow-core --example huppert_probe -- CELLS LAYERS TFACTOR [remesh]`
-use furrow_core::verify::huppert::huppert_simulation;
+//!
+//! `QUARTER=1` runs the isotropic quarter puddle of `huppert-remeshed` instead (CELLS is
+//! ignored).
+use furrow_core::verify::huppert::{huppert_quarter_simulation, huppert_simulation};
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -22,9 +25,19 @@ fn main() {
         }
         r
     });
+    let quarter = std::env::var("QUARTER").is_ok();
     if std::env::var("FIT").is_ok() {
         let clock = std::time::Instant::now();
-        match furrow_core::verify::huppert::run_huppert_with(cells, layers, tf, None, remesh) {
+        let run = if quarter {
+            furrow_core::verify::huppert::run_huppert_remeshed(
+                layers,
+                tf,
+                remesh.unwrap_or_default(),
+            )
+        } else {
+            furrow_core::verify::huppert::run_huppert_with(cells, layers, tf, None, remesh)
+        };
+        match run {
             Ok(r) => println!("{} | {:.1} s", r.detail, clock.elapsed().as_secs_f64()),
             Err(e) => println!("error: {e} | {:.1} s", clock.elapsed().as_secs_f64()),
         }
@@ -34,7 +47,14 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
-    let (mut sim, t0) = huppert_simulation(cells, layers, tf, None, remesh);
+    let (mut sim, t0) = if quarter {
+        huppert_quarter_simulation(layers, remesh)
+    } else {
+        huppert_simulation(cells, layers, tf, None, remesh)
+    };
+    if let Some(m) = getf("MARGIN") {
+        sim.settings.contact.margin = m;
+    }
     if let Some(vc) = getf("VC") {
         sim.settings.volume_correction = vc;
     }
@@ -51,7 +71,7 @@ fn main() {
     {
         sim.settings.max_dt = t0 / n;
     }
-    let v = sim.volume().unwrap();
+    let v = sim.volume().unwrap() * if quarter { 4.0 } else { 1.0 };
     let t_end = tf * t0;
     let mut first = true;
     while sim.time < t_end * (1.0 - 1e-12) {
@@ -79,6 +99,47 @@ fn main() {
                 .map(|x| (x.x * x.x + x.y * x.y).sqrt())
                 .fold(0.0, f64::max);
         let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
+        // r_N from the radial second moment: for the similarity profile Σ m r²/Σ m = (3/7) r_N².
+        let m2 =
+            p.x.iter()
+                .zip(&p.mass)
+                .map(|(x, m)| m * (x.x * x.x + x.y * x.y))
+                .sum::<f64>()
+                / p.mass.iter().sum::<f64>();
+        let rm = (7.0 / 3.0 * m2).sqrt();
+        if std::env::var("TOP").is_ok() {
+            let (k, x) =
+                p.x.iter()
+                    .enumerate()
+                    .max_by(|a, b| a.1.z.total_cmp(&b.1.z))
+                    .expect("particles");
+            println!(
+                "  top p{k} x {:.3e} y {:.3e} z {:.5e} v {:?} contact {:?}",
+                x.x, x.y, x.z, p.v[k], sim.contact[k]
+            );
+        }
+        if let Some(bin) = getf("PROFILE") {
+            // Top height in bins of r: on the plane x = 0, on y = 0, and off both.
+            let mut rows = [[0.0f64; 12]; 3];
+            for x in &p.x {
+                let r = (x.x * x.x + x.y * x.y).sqrt();
+                let b = (r / bin) as usize;
+                let set = if x.x.abs() < 1e-7 {
+                    0
+                } else if x.y.abs() < 1e-7 {
+                    1
+                } else {
+                    2
+                };
+                if b < 12 {
+                    rows[set][b] = rows[set][b].max(x.z);
+                }
+            }
+            for (name, row) in ["x=0", "y=0", "off"].iter().zip(rows) {
+                let cells: Vec<String> = row.iter().map(|z| format!("{:.3}", z * 1e3)).collect();
+                println!("  top mm {name}: {}", cells.join(" "));
+            }
+        }
         if let Some(th) = getf("SPIKE") {
             let c = &sim.complex;
             let mut shown = 0;
@@ -130,7 +191,7 @@ fn main() {
         if sim.step_index % every == 0 {
             let r = &sim.remesh_report;
             println!(
-                "{:5} t/t0 {:.4} dt {:.2e} n {} tets {} tris {} segs {} hc {:.4e} rN {:.4e} front {:.4e} base {:.4e} vmax {:.2e} | split {} coll {} snap {} flip {} flat {}",
+                "{:5} t/t0 {:.4} dt {:.2e} n {} tets {} tris {} segs {} hc {:.4e} rN {:.4e} rM {:.4e} front {:.4e} base {:.4e} vmax {:.2e} | split {} coll {} snap {} flip {} flat {}",
                 sim.step_index,
                 sim.time / t0,
                 sim.time - t_before,
@@ -140,6 +201,7 @@ fn main() {
                 sim.complex.segs.len(),
                 hc,
                 rn,
+                rm,
                 front,
                 base,
                 vmax,

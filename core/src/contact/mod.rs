@@ -29,7 +29,9 @@ mod solid;
 
 pub use friction::{FrictionOutcome, apply_friction, friction_coefficient};
 pub use path::{AxisAngle, BasePose, Path, RigidPose};
-pub use resolve::{ContactReport, ContactSettings, SURFACE_EPSILON, resolve_contacts};
+pub use resolve::{
+    ContactReport, ContactSettings, PARALLEL_NORMALS, SURFACE_EPSILON, Touching, resolve_contacts,
+};
 pub use shape::{DEFAULT_SHELL_HALF_THICKNESS, PreparedMesh, SolidShape};
 pub use solid::Solid;
 

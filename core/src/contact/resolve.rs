@@ -94,6 +94,22 @@ pub struct ContactReport {
     pub max_penetration: f64,
 }
 
+/// The solids a particle touches after [`resolve_contacts`], each as (outward unit normal,
+/// the solid's velocity at the particle).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Touching {
+    /// The contact with the smallest signed distance φ; `None` for a particle in contact with
+    /// no solid.
+    pub nearest: Option<(DVec3, DVec3)>,
+    /// The contact with the smallest φ among those whose normal is not parallel to
+    /// `nearest`'s (|n · n_nearest| < [`PARALLEL_NORMALS`]).
+    pub second: Option<(DVec3, DVec3)>,
+}
+
+/// Two contact normals with |n₁ · n₂| at or above this are one constraint direction
+/// (cos 1°).
+pub const PARALLEL_NORMALS: f64 = 0.999_847_695_156_391_2;
+
 /// Collision and friction of particles against kinematic solids (paper §7, Bridson et al.
 /// 2002), at time `t` (the time the positions refer to, i.e. after advection).
 ///
@@ -108,9 +124,10 @@ pub struct ContactReport {
 ///    (the per-particle coefficients are already viscosity-scaled, see
 ///    `crate::contact::friction_coefficient`).
 ///
-/// `contact_normals[i]` receives `Some((n, v_solid))` of the contact with the smallest φ, for
-/// the pressure projection's normal-velocity filter, and `None` for particles in contact with
-/// no solid.
+/// `contacts[i]` receives, for the pressure projection's normal-velocity filter, the
+/// `(n, v_solid)` of the contact with the smallest φ ([`Touching::nearest`]) and of the
+/// nearest other one whose normal is not parallel to it ([`Touching::second`]: a particle
+/// on the edge where two solids meet, such as two symmetry planes, is held by both).
 ///
 /// Particles are independent, so the result does not depend on traversal order; the plain loop
 /// could equally be a `par_iter_mut` over particles.
@@ -128,7 +145,7 @@ pub fn resolve_contacts(
     positions: &mut [DVec3],
     velocities: &mut [DVec3],
     friction_coefficients: &[f64],
-    contact_normals: &mut [Option<(DVec3, DVec3)>],
+    contacts: &mut [Touching],
     settings: &ContactSettings,
 ) -> ContactReport {
     let n = positions.len();
@@ -143,16 +160,17 @@ pub fn resolve_contacts(
         "resolve_contacts: friction_coefficients.len() != positions.len()"
     );
     assert_eq!(
-        contact_normals.len(),
+        contacts.len(),
         n,
-        "resolve_contacts: contact_normals.len() != positions.len()"
+        "resolve_contacts: contacts.len() != positions.len()"
     );
     let poses: Vec<_> = solids.iter().map(|s| s.pose_at(t)).collect();
     let mut report = ContactReport::default();
+    let mut touches = Vec::new();
     for i in 0..n {
         let mut x = positions[i];
         let mut v = velocities[i];
-        let mut best: Option<(f64, DVec3, DVec3)> = None;
+        touches.clear();
         let (mut touched, mut pushed, mut approaching, mut stuck) = (false, false, false, false);
         for (solid, pose) in solids.iter().zip(&poses) {
             let (phi, normal) = solid.signed_distance_at_pose(x, pose);
@@ -171,19 +189,38 @@ pub fn resolve_contacts(
             v = out.velocity;
             approaching |= out.approaching;
             stuck |= out.stuck;
-            if best.is_none_or(|(b, _, _)| phi < b) {
-                best = Some((phi, normal, v_solid));
-            }
+            touches.push((phi, normal, v_solid));
         }
         positions[i] = x;
         velocities[i] = v;
-        contact_normals[i] = best.map(|(_, nrm, vs)| (nrm, vs));
+        contacts[i] = nearest_two(&touches);
         report.contacts += touched as usize;
         report.pushed += pushed as usize;
         report.approaching += approaching as usize;
         report.stuck += stuck as usize;
     }
     report
+}
+
+/// The nearest contact and the nearest one not parallel to it, first in slice order on ties.
+fn nearest_two(touches: &[(f64, DVec3, DVec3)]) -> Touching {
+    let nearest_of = |keep: &dyn Fn(DVec3) -> bool| {
+        let mut best: Option<(f64, DVec3, DVec3)> = None;
+        for &(phi, n, vs) in touches {
+            if keep(n) && best.is_none_or(|(b, _, _)| phi < b) {
+                best = Some((phi, n, vs));
+            }
+        }
+        best
+    };
+    let Some((_, n1, v1)) = nearest_of(&|_| true) else {
+        return Touching::default();
+    };
+    let second = nearest_of(&|n| n.dot(n1).abs() < PARALLEL_NORMALS).map(|(_, n, v)| (n, v));
+    Touching {
+        nearest: Some((n1, v1)),
+        second,
+    }
 }
 
 #[cfg(test)]
@@ -202,6 +239,42 @@ mod tests {
     }
 
     #[test]
+    fn a_particle_on_the_edge_of_two_solids_touches_both() {
+        let plane = |normal: DVec3| {
+            Solid::new(
+                "wall",
+                SolidShape::Plane {
+                    normal,
+                    offset: 0.0,
+                },
+            )
+        };
+        let solids = [plane(DVec3::X), plane(DVec3::X * 2.0), plane(DVec3::Y)];
+        let mut x = vec![DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 1.0, 1.0)];
+        let mut v = vec![DVec3::ZERO; 2];
+        let mut touching = vec![Touching::default(); 2];
+        resolve_contacts(
+            &solids,
+            0.0,
+            &mut x,
+            &mut v,
+            &[0.0; 2],
+            &mut touching,
+            &ContactSettings {
+                margin: 1e-9,
+                ..ContactSettings::default()
+            },
+        );
+        // On the edge: the first wall, then the nearest one not parallel to it (the second
+        // solid is the same plane and is skipped).
+        assert_eq!(touching[0].nearest, Some((DVec3::X, DVec3::ZERO)));
+        assert_eq!(touching[0].second, Some((DVec3::Y, DVec3::ZERO)));
+        // On one wall only.
+        assert_eq!(touching[1].nearest, Some((DVec3::X, DVec3::ZERO)));
+        assert_eq!(touching[1].second, None);
+    }
+
+    #[test]
     fn moving_plane_pushes_particle() {
         let plane = floor().with_path(Path::Linear {
             velocity: DVec3::new(0.0, 1.0, 0.0),
@@ -209,7 +282,7 @@ mod tests {
         // At t = 0.5 the plane is at y = 0.5; the particle at rest at y = 0.4 is inside.
         let mut x = vec![DVec3::new(0.3, 0.4, -0.2)];
         let mut v = vec![DVec3::ZERO];
-        let mut normals = vec![None];
+        let mut normals = vec![Touching::default()];
         let r = resolve_contacts(
             &[plane],
             0.5,
@@ -222,7 +295,7 @@ mod tests {
         assert!((x[0].y - 0.5).abs() < 1e-8 && x[0].y > 0.5);
         assert_eq!((x[0].x, x[0].z), (0.3, -0.2));
         assert!((v[0] - DVec3::Y).length() < 1e-15);
-        assert_eq!(normals[0], Some((DVec3::Y, DVec3::Y)));
+        assert_eq!(normals[0].nearest, Some((DVec3::Y, DVec3::Y)));
         assert_eq!((r.contacts, r.pushed, r.approaching), (1, 1, 1));
         assert!((r.max_penetration - 0.1).abs() < 1e-12);
     }
@@ -235,7 +308,7 @@ mod tests {
             DVec3::new(0.0, 1.0, 0.0),
         ];
         let mut v = vec![DVec3::new(1.0, -0.1, 0.0); 3];
-        let mut normals = vec![None; 3];
+        let mut normals = vec![Touching::default(); 3];
         let r = resolve_contacts(
             &[floor()],
             0.0,
@@ -248,12 +321,12 @@ mod tests {
         assert!((v[0] - DVec3::new(0.95, 0.0, 0.0)).length() < 1e-15);
         assert_eq!(v[1], DVec3::ZERO);
         assert_eq!(v[2], DVec3::new(1.0, -0.1, 0.0));
-        assert_eq!(normals[2], None);
+        assert_eq!(normals[2].nearest, None);
         assert_eq!((r.contacts, r.stuck), (2, 1));
         // A solid's friction scale multiplies the coefficient: scale 0 makes it frictionless.
         let mut x = vec![DVec3::new(0.0, -1e-4, 0.0)];
         let mut v = vec![DVec3::new(1.0, -0.1, 0.0)];
-        let mut normals = vec![None];
+        let mut normals = vec![Touching::default()];
         resolve_contacts(
             &[floor().with_friction_scale(0.0)],
             0.0,
@@ -289,7 +362,7 @@ mod tests {
         let x0 = DVec3::new(0.505, 0.0, 0.0);
         let mut x = vec![x0];
         let mut v = vec![DVec3::new(-0.2, 0.0, 0.0)];
-        let mut normals = vec![None];
+        let mut normals = vec![Touching::default()];
         let r = resolve_contacts(
             std::slice::from_ref(&drum),
             0.3,
@@ -303,7 +376,7 @@ mod tests {
         let expected = DVec3::new(0.0, 2.0, 0.0).cross(x0);
         assert!((v[0] - expected).length() < 1e-12, "{} vs {expected}", v[0]);
         assert_eq!(r.stuck, 1);
-        let (n, vs) = normals[0].unwrap();
+        let (n, vs) = normals[0].nearest.unwrap();
         assert!((n - DVec3::X).length() < 1e-9 && (vs - expected).length() < 1e-12);
         // Outside the margin: nothing happens.
         let mut x = vec![DVec3::new(0.6, 0.0, 0.0)];
@@ -318,7 +391,7 @@ mod tests {
             &settings,
         );
         assert_eq!(v[0], DVec3::new(-0.2, 0.0, 0.0));
-        assert_eq!(normals[0], None);
+        assert_eq!(normals[0].nearest, None);
     }
 
     #[test]
@@ -358,8 +431,8 @@ mod tests {
         let (mut x1, mut v1) = mk();
         let (mut x2, mut v2) = mk();
         let mu: Vec<f64> = (0..n).map(|k| 0.1 + 0.01 * k as f64).collect();
-        let mut c1 = vec![None; n];
-        let mut c2 = vec![None; n];
+        let mut c1 = vec![Touching::default(); n];
+        let mut c2 = vec![Touching::default(); n];
         let s = ContactSettings::default();
         resolve_contacts(&solids, 0.0, &mut x1, &mut v1, &mu, &mut c1, &s);
         resolve_contacts(&solids, 0.0, &mut x2, &mut v2, &mu, &mut c2, &s);

@@ -53,6 +53,13 @@ pub struct Solid {
     /// solid; ≥ 0, default 1. 0 makes the solid frictionless.
     #[serde(default = "one")]
     pub friction_scale: f64,
+    /// Whether the viscosity solve, not only the projection, holds the normal velocity of
+    /// the tet particles sliding on this solid (a penalty, `step::viscosity::WALL_PENALTY`).
+    /// Off by default; set from code (`with_viscous_wall`) for the symmetry planes of the
+    /// verification scenes: without it the viscous solve sees the wall as a free surface and
+    /// a tank between such walls is not at rest (see `ops::tests::walls`).
+    #[serde(skip)]
+    pub viscous_wall: bool,
     #[serde(skip)]
     mesh_cache: OnceLock<Option<Arc<PreparedMesh>>>,
 }
@@ -64,6 +71,7 @@ impl PartialEq for Solid {
             && self.pose == other.pose
             && self.path == other.path
             && self.friction_scale == other.friction_scale
+            && self.viscous_wall == other.viscous_wall
     }
 }
 
@@ -76,6 +84,7 @@ impl Solid {
             pose: BasePose::default(),
             path: Path::Static,
             friction_scale: 1.0,
+            viscous_wall: false,
             mesh_cache: OnceLock::new(),
         }
     }
@@ -95,6 +104,12 @@ impl Solid {
     /// Sets the friction scale.
     pub fn with_friction_scale(mut self, friction_scale: f64) -> Self {
         self.friction_scale = friction_scale;
+        self
+    }
+
+    /// Makes the solid a wall in the viscosity solve too (see [`Solid::viscous_wall`]).
+    pub fn with_viscous_wall(mut self) -> Self {
+        self.viscous_wall = true;
         self
     }
 

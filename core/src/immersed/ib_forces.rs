@@ -137,7 +137,9 @@ pub fn apply_ib_forces(
             let mut nv = corrected_velocity(c, hit.s, hit.point, x[i], v[i], dt, settings);
             let (normal, vs) = match contact[i] {
                 ContactState::Free => (None, DVec3::ZERO),
-                ContactState::Sliding { normal, velocity }
+                ContactState::Sliding {
+                    normal, velocity, ..
+                }
                 | ContactState::Stuck { normal, velocity } => (Some(normal), velocity),
             };
             if let Some(ns) = normal {

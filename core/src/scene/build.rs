@@ -46,6 +46,56 @@ pub fn add_tet_block(
     attr: ShapeAttributes,
     keep: &dyn Fn(DVec3) -> bool,
 ) {
+    add_tet_lattice(c, min, max, cells, periodic, attr, keep, false);
+}
+
+/// [`add_tet_block`] with each cell's Kuhn split reflected along every axis in which the
+/// cell's index is odd, so the lattice is mirror-symmetric about every lattice plane (the
+/// cells still match face to face: a reflection keeps the diagonal of the faces it maps).
+/// A plain Kuhn lattice is not: the half of a vertex's star on one side of a lattice plane
+/// holds 8 tets on one side of the orthogonal plane and 4 on the other, so at a wall (a
+/// symmetry plane) the pressure gradient is a lopsided difference and a hydrostatic tank
+/// with a no-slip floor is not at rest. Periodic axes need an even number of cells.
+///
+/// ```
+/// use furrow_core::complex::Complex;
+/// use furrow_core::scene::build::{ShapeAttributes, add_mirrored_tet_block};
+/// use glam::DVec3;
+/// let mut c = Complex::default();
+/// let attr = ShapeAttributes { density: 1000.0, length_scale: 1.0, ..Default::default() };
+/// add_mirrored_tet_block(&mut c, DVec3::ZERO, DVec3::ONE, [2, 2, 2], [false; 3], attr, &|_| true);
+/// assert_eq!((c.particles.len(), c.tets.len()), (27, 48));
+/// ```
+#[allow(clippy::too_many_arguments)]
+pub fn add_mirrored_tet_block(
+    c: &mut Complex,
+    min: DVec3,
+    max: DVec3,
+    cells: [usize; 3],
+    periodic: [bool; 3],
+    attr: ShapeAttributes,
+    keep: &dyn Fn(DVec3) -> bool,
+) {
+    for k in 0..3 {
+        assert!(
+            !periodic[k] || cells[k].is_multiple_of(2),
+            "a mirrored lattice wraps only over an even number of cells"
+        );
+    }
+    add_tet_lattice(c, min, max, cells, periodic, attr, keep, true);
+}
+
+#[allow(clippy::too_many_arguments)]
+fn add_tet_lattice(
+    c: &mut Complex,
+    min: DVec3,
+    max: DVec3,
+    cells: [usize; 3],
+    periodic: [bool; 3],
+    attr: ShapeAttributes,
+    keep: &dyn Fn(DVec3) -> bool,
+    mirrored: bool,
+) {
     let h = (max - min) / DVec3::new(cells[0] as f64, cells[1] as f64, cells[2] as f64);
     let nodes = [0, 1, 2].map(|k| if periodic[k] { cells[k] } else { cells[k] + 1 });
     let mut index = vec![u32::MAX; nodes[0] * nodes[1] * nodes[2]];
@@ -63,8 +113,13 @@ pub fn add_tet_block(
                 }
                 let corner =
                     |b: usize| node_id(i + (b & 1), j + ((b >> 1) & 1), k + ((b >> 2) & 1));
+                let flip = if mirrored {
+                    (i & 1) | ((j & 1) << 1) | ((k & 1) << 2)
+                } else {
+                    0
+                };
                 for t in KUHN {
-                    tets.push(t.map(corner));
+                    tets.push(t.map(|b| corner(b ^ flip)));
                 }
             }
         }
@@ -183,17 +238,73 @@ pub fn add_tet_puddle(
     min_height: f64,
     attr: ShapeAttributes,
 ) {
-    let first_particle = c.particles.len();
-    let first_tet = c.tets.len();
     let r = DVec3::new(radius, radius, 0.0);
-    add_tet_block(
+    add_mapped_puddle(
         c,
         -r,
-        r + DVec3::Z,
+        r,
+        [cells, layers],
+        radius,
+        height,
+        min_height,
+        attr,
+        false,
+    );
+}
+
+/// The quarter x ≥ 0, y ≥ 0 of [`add_tet_puddle`]'s puddle, for runs with symmetry planes
+/// on x = 0 and y = 0: `cells` columns per radius, on the mirrored lattice
+/// ([`add_mirrored_tet_block`]) so the stars of the particles on the planes are balanced.
+/// Its faces on the two planes lie exactly on them.
+#[allow(clippy::too_many_arguments)]
+pub fn add_tet_quarter_puddle(
+    c: &mut Complex,
+    radius: f64,
+    cells: usize,
+    layers: usize,
+    height: &dyn Fn(f64) -> f64,
+    min_height: f64,
+    attr: ShapeAttributes,
+) {
+    let r = DVec3::new(radius, radius, 0.0);
+    add_mapped_puddle(
+        c,
+        DVec3::ZERO,
+        r,
+        [cells, layers],
+        radius,
+        height,
+        min_height,
+        attr,
+        true,
+    );
+}
+
+/// The lattice of the puddles over `[lo, hi]` in x and y, columns whose centre lies within
+/// `radius` of the z axis, lifted to `height(r)` and given the masses of the mapped tets.
+#[allow(clippy::too_many_arguments)]
+fn add_mapped_puddle(
+    c: &mut Complex,
+    lo: DVec3,
+    hi: DVec3,
+    [cells, layers]: [usize; 2],
+    radius: f64,
+    height: &dyn Fn(f64) -> f64,
+    min_height: f64,
+    attr: ShapeAttributes,
+    mirrored: bool,
+) {
+    let first_particle = c.particles.len();
+    let first_tet = c.tets.len();
+    add_tet_lattice(
+        c,
+        lo,
+        hi + DVec3::Z,
         [cells, cells, layers],
         [false; 3],
         attr,
         &|x| (x.x * x.x + x.y * x.y).sqrt() <= radius,
+        mirrored,
     );
     for x in &mut c.particles.x[first_particle..] {
         let rr = (x.x * x.x + x.y * x.y).sqrt();

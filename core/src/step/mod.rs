@@ -714,18 +714,18 @@ impl Simulation {
                 contact::friction_coefficient(m.friction, self.viscosity[i], &self.settings.contact)
             })
             .collect();
-        let mut normals = vec![None; p.len()];
+        let mut touching = vec![contact::Touching::default(); p.len()];
         contact::resolve_contacts(
             &self.solids,
             self.time,
             &mut p.x,
             &mut p.v,
             &mu_f,
-            &mut normals,
+            &mut touching,
             &self.settings.contact,
         );
-        for (i, n) in normals.into_iter().enumerate() {
-            self.contact[i] = match n {
+        for (i, t) in touching.into_iter().enumerate() {
+            self.contact[i] = match t.nearest {
                 None => ContactState::Free,
                 Some((normal, vs)) => {
                     let rel = p.v[i] - vs;
@@ -740,6 +740,7 @@ impl Simulation {
                         ContactState::Sliding {
                             normal,
                             velocity: vs,
+                            second: t.second,
                         }
                     }
                 }

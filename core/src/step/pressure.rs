@@ -81,13 +81,12 @@ pub fn project_with_target(
         let inv = 1.0 / w[i];
         metric[i] = match sim.contact[i] {
             ContactState::Free => DMat3::from_diagonal(DVec3::splat(inv)),
-            ContactState::Sliding { normal, velocity } => {
-                let v = &mut sim.complex.particles.v[i];
-                let vn = (*v - velocity).dot(normal);
-                *v -= vn * normal;
-                (DMat3::IDENTITY - outer(normal, normal)) * inv
-            }
             ContactState::Stuck { .. } => DMat3::ZERO,
+            sliding => {
+                let (v, free) = sliding.filter(sim.complex.particles.v[i]);
+                sim.complex.particles.v[i] = v;
+                free * inv
+            }
         };
     }
 
@@ -193,8 +192,4 @@ pub fn project_with_target(
     }
     sim.warm_pressure = q;
     Ok(())
-}
-
-fn outer(a: DVec3, b: DVec3) -> DMat3 {
-    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
 }

@@ -96,6 +96,52 @@ pub fn fixed_dofs(sim: &Simulation) -> (Vec<bool>, Vec<DVec3>) {
     (fixed, val)
 }
 
+/// The penalty factor of a sliding contact with a [`Solid::viscous_wall`] in the viscosity
+/// solve, relative to the DOF's mass diagonal W_d: the normal velocity relative to the wall
+/// is left at about 1/κ of what the rest of the system asks of it (the projection's contact
+/// filter then removes it exactly).
+///
+/// [`Solid::viscous_wall`]: crate::contact::Solid::viscous_wall
+pub const WALL_PENALTY: f64 = 1e6;
+
+/// Penalty terms `(DOF, normal, κ)` and their right-hand sides `(DOF, κ n (n · v_solid))`.
+type Walls = (Vec<(u32, DVec3, f64)>, Vec<(u32, DVec3)>);
+
+/// The walls of the viscosity solve: for each tet-vertex DOF whose particle slides within
+/// the contact margin of a solid flagged `viscous_wall`, `(d, n, κ)` with κ =
+/// [`WALL_PENALTY`] W_d, and the right-hand side κ n (n · v_solid) to go with it. Without
+/// them the solve sees the wall as a free surface (traction-free in every direction) and
+/// only the projection stops the normal motion: the fluid by the wall sags and the
+/// projection turns that into spurious flow along it.
+fn walls(sim: &Simulation, wd: &[f64]) -> Walls {
+    let mut walls = Vec::new();
+    let mut rhs = Vec::new();
+    if !sim.solids.iter().any(|s| s.viscous_wall) {
+        return (walls, rhs);
+    }
+    let dofs = &sim.topology.dofs;
+    let margin = sim.settings.contact.margin;
+    for d in 0..dofs.tet_len() {
+        let DofKind::TetVertex(i) = dofs.kind(d) else {
+            continue;
+        };
+        if !matches!(sim.contact[i as usize], ContactState::Sliding { .. }) {
+            continue;
+        }
+        let x = sim.complex.particles.x[i as usize];
+        let kappa = WALL_PENALTY * wd[d];
+        for solid in sim.solids.iter().filter(|s| s.viscous_wall) {
+            let (phi, n) = solid.signed_distance(x, sim.time);
+            if phi < margin {
+                let vs = solid.point_velocity(x, sim.time);
+                walls.push((d as u32, n, kappa));
+                rhs.push((d as u32, kappa * n * n.dot(vs)));
+            }
+        }
+    }
+    (walls, rhs)
+}
+
 /// Per DOF, the implicit drag coefficient c_d = κΔt δ (averaged from the particles like any
 /// transfer) and its target velocity (the c-weighted mean of the particles' targets); `None`
 /// when no fiber drags this step.
@@ -184,6 +230,7 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
         Some((c, _)) => wd.iter().zip(c).map(|(w, c)| w * (1.0 + c)).collect(),
         None => wd.to_vec(),
     };
+    let (walls, wall_rhs) = walls(sim, &wd_drag);
     let nm = assemble_viscosity_system(
         &sim.complex,
         &frame.geometry,
@@ -193,6 +240,7 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
         &tet_coef,
         &codim_metric,
         &fixed,
+        &walls,
     )
     .map_err(|cause| sim.assembly_error("viscosity", cause))?;
     let mut rhs: Vec<f64> = (0..3 * n_dofs)
@@ -202,6 +250,11 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
             wd[d] * (u_star[k][d] + pull)
         })
         .collect();
+    for (d, f) in wall_rhs {
+        for k in 0..3 {
+            rhs[3 * d as usize + k] += f[k];
+        }
+    }
     let xf: Vec<f64> = (0..3 * n_dofs).map(|r| fixed_val[r / 3][r % 3]).collect();
     nm.eliminate_rhs(&mut rhs, &xf);
     let mut x: Vec<f64> = (0..3 * n_dofs)

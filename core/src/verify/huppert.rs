@@ -15,6 +15,7 @@ use super::CaseResult;
 use super::common::{self, attr, fit_line, newtonian};
 use super::film::canvas;
 use crate::complex::Domain;
+use crate::contact::{Solid, SolidShape};
 use crate::scene::build;
 
 const RHO: f64 = 1000.0;
@@ -37,6 +38,25 @@ pub struct HuppertRun {
     pub figures: super::common::RunFigures,
 }
 
+/// The puddle's radius R0 at t0 (m).
+const R0: f64 = 0.02;
+/// The puddle's centre height at t0 (m).
+const H0: f64 = 2e-3;
+/// The similarity profile's rim has zero height; it is clamped to this fraction of H0 so
+/// rim tets are not slivers (a blunt front, which the fit window starts after).
+const RIM_CLAMP: f64 = 0.3;
+
+/// The puddle's volume V and its similarity time t0 (r_N(t0) = R0).
+fn scale() -> (f64, f64) {
+    let v = 3.0 * std::f64::consts::PI * R0 * R0 * H0 / 4.0;
+    let t0 = 3.0 * (MU / RHO) * (R0 / PREFACTOR).powi(8) / (G * v.powi(3));
+    (v, t0)
+}
+
+fn profile(r: f64) -> f64 {
+    H0 * (1.0 - (r / R0).powi(2)).max(0.0).powf(1.0 / 3.0)
+}
+
 /// The Huppert scene: a puddle on the similarity profile at `t = t0`, and `t0` itself.
 /// With `cfl = None` Δt is capped at t0/50; with `Some(c)` at `t_factor · t0`.
 pub fn huppert_simulation(
@@ -46,26 +66,72 @@ pub fn huppert_simulation(
     cfl: Option<f64>,
     remesh: Option<crate::mesh::RemeshSettings>,
 ) -> (crate::step::Simulation, f64) {
-    let r0 = 0.02;
-    let h0 = 2e-3;
-    let v_target = 3.0 * std::f64::consts::PI * r0 * r0 * h0 / 4.0;
-    let nu = MU / RHO;
-    let t0 = 3.0 * nu * (r0 / PREFACTOR).powi(8) / (G * v_target.powi(3));
-    let profile = |r: f64| h0 * (1.0 - (r / r0).powi(2)).max(0.0).powf(1.0 / 3.0);
     let mut c = common::complex(Domain::OPEN);
-    let dx = 2.0 * r0 / cells as f64;
-    // The similarity profile's rim has zero height; clamp it to 0.3 h0 so rim tets are not
-    // slivers (a blunt front, which the fit window starts after).
-    let clamp = 0.3;
+    let dx = 2.0 * R0 / cells as f64;
     build::add_tet_puddle(
         &mut c,
-        r0,
+        R0,
         cells,
         layers,
         &profile,
-        clamp * h0,
+        RIM_CLAMP * H0,
         attr(RHO, crate::scene::spec::LATTICE_H * dx),
     );
+    puddle_simulation(c, dx, vec![canvas()], t_factor, cfl, remesh)
+}
+
+/// The quarter x, y ≥ 0 of the Huppert puddle on a lattice of cubes (`layers` at the
+/// centre, so the cells are H0/layers on a side and the mesh is isotropic where the
+/// remesher's length scale asks for it), between frictionless symmetry planes x = 0 and
+/// y = 0: the `huppert-remeshed` scene. Δt is capped at t0/50.
+pub fn huppert_quarter_simulation(
+    layers: usize,
+    remesh: Option<crate::mesh::RemeshSettings>,
+) -> (crate::step::Simulation, f64) {
+    let mut c = common::complex(Domain::OPEN);
+    let dx = H0 / layers as f64;
+    let cells = (R0 / dx).ceil() as usize;
+    build::add_tet_quarter_puddle(
+        &mut c,
+        cells as f64 * dx,
+        cells,
+        layers,
+        &profile,
+        RIM_CLAMP * H0,
+        attr(RHO, crate::scene::spec::LATTICE_H * dx),
+    );
+    let plane = |name: &str, normal: DVec3| {
+        Solid::new(
+            name,
+            SolidShape::Plane {
+                normal,
+                offset: 0.0,
+            },
+        )
+        .with_friction_scale(0.0)
+        .with_viscous_wall()
+    };
+    let solids = vec![
+        canvas(),
+        plane("symmetry x = 0", DVec3::X),
+        plane("symmetry y = 0", DVec3::Y),
+    ];
+    let (mut sim, t0) = puddle_simulation(c, dx, solids, 8.0, None, remesh);
+    // Particles pushed back onto a plane sit SURFACE_EPSILON off it; they must stay in
+    // contact (the symmetry holds them).
+    sim.settings.contact.margin = 1e-3 * dx;
+    (sim, t0)
+}
+
+fn puddle_simulation(
+    c: crate::complex::Complex,
+    dx: f64,
+    solids: Vec<Solid>,
+    t_factor: f64,
+    cfl: Option<f64>,
+    remesh: Option<crate::mesh::RemeshSettings>,
+) -> (crate::step::Simulation, f64) {
+    let (_, t0) = scale();
     let mut m = newtonian(MU, RHO, 0.0);
     m.friction = 1e6;
     let mut s = common::settings(match cfl {
@@ -78,7 +144,7 @@ pub fn huppert_simulation(
     s.contact.mu_ref = 1e-3;
     s.solver.relative_tolerance = 1e-9;
     s.remesh = remesh;
-    let mut sim = common::simulation(c, m, vec![canvas()], s);
+    let mut sim = common::simulation(c, m, solids, s);
     sim.time = t0;
     (sim, t0)
 }
@@ -104,10 +170,35 @@ pub fn run_huppert_with(
     cfl: Option<f64>,
     remesh: Option<crate::mesh::RemeshSettings>,
 ) -> Result<HuppertRun, String> {
-    let (mut sim, t0) = huppert_simulation(cells, layers, t_factor, cfl, remesh);
+    let remeshed = remesh.is_some();
+    let (sim, t0) = huppert_simulation(cells, layers, t_factor, cfl, remesh);
+    run_puddle(sim, t0, t_factor, 1.0, !remeshed)
+}
+
+/// The `huppert-remeshed` run: the isotropic quarter puddle of
+/// [`huppert_quarter_simulation`] with `layers` layers, remeshed, to `t_factor` t0.
+pub fn run_huppert_remeshed(
+    layers: usize,
+    t_factor: f64,
+    remesh: crate::mesh::RemeshSettings,
+) -> Result<HuppertRun, String> {
+    let (sim, t0) = huppert_quarter_simulation(layers, Some(remesh));
+    run_puddle(sim, t0, t_factor, 4.0, false)
+}
+
+/// Steps a puddle scene from t0 to `t_factor` t0 and fits the spreading law. `symmetry` is
+/// the whole puddle's volume over the simulated part's (4 for a quarter); with
+/// `stop_on_quality` the run ends when a tet has lost 80 % of its volume (fixed topology).
+fn run_puddle(
+    mut sim: crate::step::Simulation,
+    t0: f64,
+    t_factor: f64,
+    symmetry: f64,
+    stop_on_quality: bool,
+) -> Result<HuppertRun, String> {
     let nu = MU / RHO;
-    let volume = sim.volume().map_err(|e| e.to_string())?;
-    let v0 = volume;
+    let v0 = sim.volume().map_err(|e| e.to_string())?;
+    let volume = symmetry * v0;
     let mut ts = Vec::new();
     let mut rs = Vec::new();
     let mut front = Vec::new();
@@ -138,7 +229,7 @@ pub fn run_huppert_with(
                 .map(|x| (x.x * x.x + x.y * x.y).sqrt())
                 .fold(0.0, f64::max),
         );
-        if remesh.is_none() {
+        if stop_on_quality {
             quality = (0..sim.complex.tets.len())
                 .map(|t| sim.complex.tet_signed_volume(t) / vol_init[t])
                 .fold(f64::INFINITY, f64::min);

@@ -289,3 +289,4 @@ mod assembly;
 mod gradients;
 mod projection;
 mod volume_correction;
+mod walls;
