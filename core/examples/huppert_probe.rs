@@ -28,7 +28,12 @@ fn main() {
     let quarter = std::env::var("QUARTER").is_ok();
     if std::env::var("FIT").is_ok() {
         let clock = std::time::Instant::now();
-        let run = if quarter {
+        let disk: Option<f64> = getf("DISK");
+        let run = if let Some(r0) = getf("ANISO") {
+            furrow_core::verify::huppert::run_huppert_of(r0, cells, layers, tf)
+        } else if let Some(r0) = disk {
+            furrow_core::verify::huppert::run_huppert_disk(r0, layers, tf, remesh)
+        } else if quarter {
             furrow_core::verify::huppert::run_huppert_remeshed(
                 layers,
                 tf,
@@ -47,7 +52,9 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
-    let (mut sim, t0) = if quarter {
+    let (mut sim, t0) = if let Some(r0) = getf("DISK") {
+        furrow_core::verify::huppert::huppert_disk_simulation(r0, layers, remesh)
+    } else if quarter {
         huppert_quarter_simulation(layers, remesh)
     } else {
         huppert_simulation(cells, layers, tf, None, remesh)

@@ -46,15 +46,20 @@ const H0: f64 = 2e-3;
 /// rim tets are not slivers (a blunt front, which the fit window starts after).
 const RIM_CLAMP: f64 = 0.3;
 
-/// The puddle's volume V and its similarity time t0 (r_N(t0) = R0).
-fn scale() -> (f64, f64) {
-    let v = 3.0 * std::f64::consts::PI * R0 * R0 * H0 / 4.0;
-    let t0 = 3.0 * (MU / RHO) * (R0 / PREFACTOR).powi(8) / (G * v.powi(3));
+/// The puddle's volume V and its similarity time t0 (r_N(t0) = r0), centre height H0.
+fn scale_of(r0: f64) -> (f64, f64) {
+    let v = 3.0 * std::f64::consts::PI * r0 * r0 * H0 / 4.0;
+    let t0 = 3.0 * (MU / RHO) * (r0 / PREFACTOR).powi(8) / (G * v.powi(3));
     (v, t0)
 }
 
+/// The similarity profile of radius `r0` and centre height H0.
+fn profile_of(r0: f64) -> impl Fn(f64) -> f64 {
+    move |r: f64| H0 * (1.0 - (r / r0).powi(2)).max(0.0).powf(1.0 / 3.0)
+}
+
 fn profile(r: f64) -> f64 {
-    H0 * (1.0 - (r / R0).powi(2)).max(0.0).powf(1.0 / 3.0)
+    profile_of(R0)(r)
 }
 
 /// The Huppert scene: a puddle on the similarity profile at `t = t0`, and `t0` itself.
@@ -66,18 +71,52 @@ pub fn huppert_simulation(
     cfl: Option<f64>,
     remesh: Option<crate::mesh::RemeshSettings>,
 ) -> (crate::step::Simulation, f64) {
+    huppert_simulation_of(R0, cells, layers, t_factor, cfl, remesh)
+}
+
+/// [`huppert_simulation`] for a puddle of radius `r0` at t0 (centre height H0).
+pub fn huppert_simulation_of(
+    r0: f64,
+    cells: usize,
+    layers: usize,
+    t_factor: f64,
+    cfl: Option<f64>,
+    remesh: Option<crate::mesh::RemeshSettings>,
+) -> (crate::step::Simulation, f64) {
     let mut c = common::complex(Domain::OPEN);
-    let dx = 2.0 * R0 / cells as f64;
+    let dx = 2.0 * r0 / cells as f64;
     build::add_tet_puddle(
         &mut c,
-        R0,
+        r0,
         cells,
         layers,
-        &profile,
+        &profile_of(r0),
         RIM_CLAMP * H0,
         attr(RHO, crate::scene::spec::LATTICE_H * dx),
     );
-    puddle_simulation(c, dx, vec![canvas()], t_factor, cfl, remesh)
+    puddle_simulation(c, dx, vec![canvas()], t_factor, cfl, remesh, r0)
+}
+
+/// The whole puddle of radius `r0` (centre height H0) on a lattice of cubes H0/`layers` on
+/// a side: isotropic, as the remesher's length scale asks, with no symmetry planes.
+pub fn huppert_disk_simulation(
+    r0: f64,
+    layers: usize,
+    remesh: Option<crate::mesh::RemeshSettings>,
+) -> (crate::step::Simulation, f64) {
+    let mut c = common::complex(Domain::OPEN);
+    let dx = H0 / layers as f64;
+    let cells = 2 * (r0 / dx).ceil() as usize;
+    build::add_tet_puddle(
+        &mut c,
+        cells as f64 * dx / 2.0,
+        cells,
+        layers,
+        &profile_of(r0),
+        RIM_CLAMP * H0,
+        attr(RHO, crate::scene::spec::LATTICE_H * dx),
+    );
+    puddle_simulation(c, dx, vec![canvas()], 8.0, None, remesh, r0)
 }
 
 /// The quarter x, y ≥ 0 of the Huppert puddle on a lattice of cubes (`layers` at the
@@ -116,7 +155,7 @@ pub fn huppert_quarter_simulation(
         plane("symmetry x = 0", DVec3::X),
         plane("symmetry y = 0", DVec3::Y),
     ];
-    let (mut sim, t0) = puddle_simulation(c, dx, solids, 8.0, None, remesh);
+    let (mut sim, t0) = puddle_simulation(c, dx, solids, 8.0, None, remesh, R0);
     // Particles pushed back onto a plane sit SURFACE_EPSILON off it; they must stay in
     // contact (the symmetry holds them).
     sim.settings.contact.margin = 1e-3 * dx;
@@ -130,8 +169,9 @@ fn puddle_simulation(
     t_factor: f64,
     cfl: Option<f64>,
     remesh: Option<crate::mesh::RemeshSettings>,
+    r0: f64,
 ) -> (crate::step::Simulation, f64) {
-    let (_, t0) = scale();
+    let (_, t0) = scale_of(r0);
     let mut m = newtonian(MU, RHO, 0.0);
     m.friction = 1e6;
     let mut s = common::settings(match cfl {
@@ -184,6 +224,29 @@ pub fn run_huppert_remeshed(
 ) -> Result<HuppertRun, String> {
     let (sim, t0) = huppert_quarter_simulation(layers, Some(remesh));
     run_puddle(sim, t0, t_factor, 4.0, false)
+}
+
+/// A Huppert fit on the whole isotropic puddle of [`huppert_disk_simulation`].
+pub fn run_huppert_disk(
+    r0: f64,
+    layers: usize,
+    t_factor: f64,
+    remesh: Option<crate::mesh::RemeshSettings>,
+) -> Result<HuppertRun, String> {
+    let remeshed = remesh.is_some();
+    let (sim, t0) = huppert_disk_simulation(r0, layers, remesh);
+    run_puddle(sim, t0, t_factor, 1.0, !remeshed)
+}
+
+/// A fixed-topology Huppert fit of [`huppert_simulation_of`] (radius `r0`).
+pub fn run_huppert_of(
+    r0: f64,
+    cells: usize,
+    layers: usize,
+    t_factor: f64,
+) -> Result<HuppertRun, String> {
+    let (sim, t0) = huppert_simulation_of(r0, cells, layers, t_factor, None, None);
+    run_puddle(sim, t0, t_factor, 1.0, true)
 }
 
 /// Steps a puddle scene from t0 to `t_factor` t0 and fits the spreading law. `symmetry` is
