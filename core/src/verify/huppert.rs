@@ -116,7 +116,11 @@ pub fn huppert_disk_simulation(
         RIM_CLAMP * H0,
         attr(RHO, crate::scene::spec::LATTICE_H * dx),
     );
-    puddle_simulation(c, dx, vec![canvas()], 8.0, None, remesh, r0)
+    let (mut sim, t0) = puddle_simulation(c, dx, vec![canvas()], 8.0, None, remesh, r0);
+    // Remeshing puts new particles on the canvas, pushed SURFACE_EPSILON above it: they must
+    // be in contact (stuck) there, not free to fall into it every step.
+    sim.settings.contact.margin = 1e-3 * dx;
+    (sim, t0)
 }
 
 /// The quarter x, y ≥ 0 of the Huppert puddle on a lattice of cubes (`layers` at the
