@@ -94,7 +94,7 @@ pub fn huppert_simulation_of(
         RIM_CLAMP * H0,
         attr(RHO, crate::scene::spec::LATTICE_H * dx),
     );
-    puddle_simulation(c, dx, vec![canvas()], t_factor, cfl, remesh, r0)
+    puddle_simulation(c, 1e-6 * dx, vec![canvas()], t_factor, cfl, remesh, r0)
 }
 
 /// The whole puddle of radius `r0` (centre height H0) on a lattice of cubes H0/`layers` on
@@ -116,11 +116,7 @@ pub fn huppert_disk_simulation(
         RIM_CLAMP * H0,
         attr(RHO, crate::scene::spec::LATTICE_H * dx),
     );
-    let (mut sim, t0) = puddle_simulation(c, dx, vec![canvas()], 8.0, None, remesh, r0);
-    // Remeshing puts new particles on the canvas, pushed SURFACE_EPSILON above it: they must
-    // be in contact (stuck) there, not free to fall into it every step.
-    sim.settings.contact.margin = 1e-3 * dx;
-    (sim, t0)
+    puddle_simulation(c, PUSHED_MARGIN * dx, vec![canvas()], 8.0, None, remesh, r0)
 }
 
 /// The quarter x, y ≥ 0 of the Huppert puddle on a lattice of cubes (`layers` at the
@@ -159,16 +155,20 @@ pub fn huppert_quarter_simulation(
         plane("symmetry x = 0", DVec3::X),
         plane("symmetry y = 0", DVec3::Y),
     ];
-    let (mut sim, t0) = puddle_simulation(c, dx, solids, 8.0, None, remesh, R0);
-    // Particles pushed back onto a plane sit SURFACE_EPSILON off it; they must stay in
-    // contact (the symmetry holds them).
-    sim.settings.contact.margin = 1e-3 * dx;
-    (sim, t0)
+    puddle_simulation(c, PUSHED_MARGIN * dx, solids, 8.0, None, remesh, R0)
 }
 
+/// Contact margin, as a fraction of the cell size, of the puddles that remesh or touch
+/// symmetry planes. A particle pushed back out of a solid (the canvas, under a remeshed rim;
+/// a plane) sits `contact::SURFACE_EPSILON` = 1e-9 m off it, above the fixed-topology
+/// margin of 1e-6 dx (5e-10 m at 0.5 mm cells): it would be free the next step and fall in
+/// again every step.
+const PUSHED_MARGIN: f64 = 1e-3;
+
+#[allow(clippy::too_many_arguments)]
 fn puddle_simulation(
     c: crate::complex::Complex,
-    dx: f64,
+    margin: f64,
     solids: Vec<Solid>,
     t_factor: f64,
     cfl: Option<f64>,
@@ -184,7 +184,7 @@ fn puddle_simulation(
     });
     s.gravity = DVec3::new(0.0, 0.0, -G);
     s.cfl = cfl.unwrap_or(0.5);
-    s.contact.margin = 1e-6 * dx;
+    s.contact.margin = margin;
     s.contact.mu_ref = 1e-3;
     s.solver.relative_tolerance = 1e-9;
     s.remesh = remesh;
