@@ -3,7 +3,8 @@
 //! `cargo run --release -p furrow-core --example huppert_probe -- CELLS LAYERS TFACTOR [remesh]`
 //!
 //! `QUARTER=1` runs the isotropic quarter puddle of `huppert-remeshed` instead (CELLS is
-//! ignored).
+//! ignored). `DISK=r0` runs the whole puddle of radius r0 (`STRETCH=s`: columns s times
+//! wider than the layers, meshed in the space (1, 1, s)).
 use furrow_core::verify::huppert::{huppert_quarter_simulation, huppert_simulation};
 
 fn main() {
@@ -20,19 +21,32 @@ fn main() {
         if let Some(v) = getf("MIN_DIH") {
             r.min_dihedral_deg = v;
         }
+        if let Some(v) = getf("MINQ") {
+            r.min_quality = v;
+        }
+        if let Some(v) = getf("IMPROVE") {
+            r.improve_quality = v;
+        }
+        if let Some(v) = getf("C_COLL") {
+            r.c_coll = v;
+        }
+        if let Some(v) = getf("C_SPLIT") {
+            r.c_split = v;
+        }
         if let Some(v) = getf("SNAP") {
             r.snap = v > 0.0;
         }
         r
     });
     let quarter = std::env::var("QUARTER").is_ok();
+    let stretch = getf("STRETCH").unwrap_or(1.0);
     if std::env::var("FIT").is_ok() {
         let clock = std::time::Instant::now();
         let disk: Option<f64> = getf("DISK");
         let run = if let Some(r0) = getf("ANISO") {
             furrow_core::verify::huppert::run_huppert_of(r0, cells, layers, tf)
         } else if let Some(r0) = disk {
-            furrow_core::verify::huppert::run_huppert_disk(r0, layers, tf, remesh)
+            furrow_core::verify::huppert::run_huppert_disk(r0, layers, stretch, tf, remesh)
         } else if quarter {
             furrow_core::verify::huppert::run_huppert_remeshed(
                 layers,
@@ -53,7 +67,7 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
     let (mut sim, t0) = if let Some(r0) = getf("DISK") {
-        furrow_core::verify::huppert::huppert_disk_simulation(r0, layers, remesh)
+        furrow_core::verify::huppert::huppert_disk_simulation(r0, layers, stretch, remesh)
     } else if quarter {
         huppert_quarter_simulation(layers, remesh)
     } else {
@@ -81,17 +95,31 @@ fn main() {
     let v = sim.volume().unwrap() * if quarter { 4.0 } else { 1.0 };
     let t_end = tf * t0;
     let mut first = true;
+    let mut last_dt = sim.settings.max_dt;
     while sim.time < t_end * (1.0 - 1e-12) {
-        let limit = if first {
+        let mut limit = if first {
             sim.settings.max_dt
         } else {
             t_end - sim.time
         };
+        if let Some(g) = getf("DTGROW") {
+            limit = limit.min(g * last_dt);
+        }
         first = false;
         let t_before = sim.time;
-        if let Err(e) = sim.step(limit) {
-            println!("error: {e}");
-            break;
+        if let (Some(s0), Some(r)) = (getf("GROW_STRETCH"), sim.settings.remesh.as_mut()) {
+            // The meshing stretch follows the film's thinning, h ∝ t^(-1/4).
+            r.metric.z = s0 * (sim.time / t0).powf(0.25);
+        }
+        if getf("REMESH_UNTIL").is_some_and(|n| sim.step_index as f64 >= n) {
+            sim.settings.remesh = None;
+        }
+        match sim.step(limit) {
+            Ok(dt) => last_dt = dt,
+            Err(e) => {
+                println!("error: {e}");
+                break;
+            }
         }
         let p = &sim.complex.particles;
         let hc = p.x.iter().map(|x| x.z).fold(0.0, f64::max);
@@ -194,6 +222,163 @@ fn main() {
                 );
             }
             break;
+        }
+        if std::env::var("LIMIT").is_ok() && sim.step_index % every == 0 {
+            // What limits Δt: the shortest edge (CFL) and the inversion guard's element.
+            let c = &sim.complex;
+            let x = &c.particles.x;
+            let v = &c.particles.v;
+            let mut short = (f64::INFINITY, 0u32, 0u32);
+            let mut guard = (f64::INFINITY, 0usize);
+            for (t, tet) in c.tets.iter().enumerate() {
+                for i in 0..4 {
+                    for j in i + 1..4 {
+                        let l = (x[tet[i] as usize] - x[tet[j] as usize]).length();
+                        if l < short.0 {
+                            short = (l, tet[i], tet[j]);
+                        }
+                    }
+                }
+                let alt = furrow_core::mesh::quality::tet_min_altitude(tet.map(|i| x[i as usize]));
+                let mut rel = 0.0f64;
+                for i in 0..4 {
+                    for j in i + 1..4 {
+                        rel = rel.max((v[tet[i] as usize] - v[tet[j] as usize]).length());
+                    }
+                }
+                if rel > 0.0 && 0.5 * alt / rel < guard.0 {
+                    guard = (0.5 * alt / rel, t);
+                }
+            }
+            let rz = |i: u32| {
+                let p = x[i as usize];
+                format!(
+                    "(r {:.4e} z {:.3e} {:?})",
+                    (p.x * p.x + p.y * p.y).sqrt(),
+                    p.z,
+                    sim.contact[i as usize]
+                )
+            };
+            println!(
+                "  shortest edge {:.2e} {} {}",
+                short.0,
+                rz(short.1),
+                rz(short.2)
+            );
+            // Local CFL (per tet: cfl · its shortest edge / its fastest vertex) and the
+            // exact half-volume time of each tet under x + t v.
+            let mut local = f64::INFINITY;
+            let mut half = (f64::INFINITY, 0usize);
+            for (t, tet) in c.tets.iter().enumerate() {
+                let mut l = f64::INFINITY;
+                let mut sp = 0.0f64;
+                for i in 0..4 {
+                    sp = sp.max(v[tet[i] as usize].length());
+                    for j in i + 1..4 {
+                        l = l.min((x[tet[i] as usize] - x[tet[j] as usize]).length());
+                    }
+                }
+                if sp > 0.0 {
+                    local = local.min(0.5 * l / sp);
+                }
+                let vol = |tt: f64| {
+                    let p = tet.map(|i| x[i as usize] + tt * v[i as usize]);
+                    (p[1] - p[0]).cross(p[2] - p[0]).dot(p[3] - p[0])
+                };
+                let v0 = vol(0.0);
+                let mut tt = 1e-6;
+                while tt < 10.0 {
+                    if vol(tt) < 0.5 * v0 || vol(tt) > 2.0 * v0 {
+                        if tt < half.0 {
+                            half = (tt, t);
+                        }
+                        break;
+                    }
+                    tt *= 1.2;
+                }
+            }
+            println!(
+                "  local cfl dt {local:.2e}; half-volume dt {:.2e} (tet {})",
+                half.0, half.1
+            );
+            if guard.0.is_finite() {
+                let tet = c.tets[guard.1];
+                let alt = furrow_core::mesh::quality::tet_min_altitude(tet.map(|i| x[i as usize]));
+                println!(
+                    "  guard dt {:.2e} alt {:.2e} q {:.3} at {}",
+                    guard.0,
+                    alt,
+                    furrow_core::mesh::quality::tet_quality(tet.map(|i| x[i as usize])),
+                    tet.iter().map(|&i| rz(i)).collect::<Vec<_>>().join(" ")
+                );
+            }
+        }
+        if getf("PNG_AT").is_some_and(|n| sim.step_index as f64 == n) {
+            // Side view of the rim: edges of the tets whose centroid lies within ±1 mm of the
+            // plane y = 0 (x > 0), projected on (x, z); z drawn 4× larger. Fast particles red.
+            let (w, h) = (1600u32, 800u32);
+            let (x0, x1) = (0.016, 0.024);
+            let zmax = h as f64 * (x1 - x0) / (4.0 * w as f64);
+            let mut img = image::RgbImage::new(w, h);
+            let c = &sim.complex;
+            let px = |p: glam::DVec3| {
+                (
+                    (p.x - x0) / (x1 - x0) * w as f64,
+                    h as f64 - 1.0 - p.z / zmax * h as f64,
+                )
+            };
+            let mut line = |a: glam::DVec3, b: glam::DVec3, col: [u8; 3]| {
+                let (pa, pb) = (px(a), px(b));
+                let n = ((pb.0 - pa.0).abs().max((pb.1 - pa.1).abs()) as usize).max(1);
+                for k in 0..=n {
+                    let t = k as f64 / n as f64;
+                    let (x, y) = (pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1));
+                    if x >= 0.0 && y >= 0.0 && (x as u32) < w && (y as u32) < h {
+                        img.put_pixel(x as u32, y as u32, image::Rgb(col));
+                    }
+                }
+            };
+            let x = &c.particles.x;
+            for tet in &c.tets {
+                let m = tet.iter().map(|&i| x[i as usize]).sum::<glam::DVec3>() / 4.0;
+                if m.y.abs() > 1e-3 || m.x < 0.0 {
+                    continue;
+                }
+                for i in 0..4 {
+                    for j in i + 1..4 {
+                        line(x[tet[i] as usize], x[tet[j] as usize], [200, 200, 200]);
+                    }
+                }
+            }
+            for tri in &c.tris {
+                let m = tri.iter().map(|&i| x[i as usize]).sum::<glam::DVec3>() / 3.0;
+                if m.y.abs() > 1e-3 || m.x < 0.0 {
+                    continue;
+                }
+                for i in 0..3 {
+                    line(
+                        x[tri[i] as usize],
+                        x[tri[(i + 1) % 3] as usize],
+                        [80, 120, 255],
+                    );
+                }
+            }
+            for (i, p) in x.iter().enumerate() {
+                if p.y.abs() < 1e-3 && p.x > 0.0 && c.particles.v[i].length() > 3e-4 {
+                    let (a, b) = px(*p);
+                    for dx in -3i32..=3 {
+                        for dy in -3i32..=3 {
+                            let (u, v) = (a as i32 + dx, b as i32 + dy);
+                            if u >= 0 && v >= 0 && (u as u32) < w && (v as u32) < h {
+                                img.put_pixel(u as u32, v as u32, image::Rgb([255, 40, 40]));
+                            }
+                        }
+                    }
+                }
+            }
+            let path = std::env::var("PNG").unwrap_or_else(|_| "/tmp/rim.png".into());
+            img.save(&path).expect("png");
+            println!("  wrote {path}: z up to {zmax:.2e} m");
         }
         if sim.step_index % every == 0 {
             let r = &sim.remesh_report;

@@ -173,6 +173,8 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
             ed.edge(a, v)
         }
     };
+    // Lengths and qualities in the meshing space, volumes and orientations in real space.
+    let m = ed.metric;
     let h_ab = 0.5
         * (ed.complex.particles.length_scale[a as usize]
             + ed.complex.particles.length_scale[b as usize]);
@@ -186,7 +188,7 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
             continue;
         }
         let hbar = 0.5 * (h_ab + ed.complex.particles.length_scale[v as usize]);
-        if (rel(ed, v) - rel(ed, a)).length() > lim.c_split * hbar {
+        if (m * (rel(ed, v) - rel(ed, a))).length() > lim.c_split * hbar {
             return false;
         }
     }
@@ -201,13 +203,13 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
         }
         seen.push(t);
         let tt = ed.complex.tets[t as usize];
-        worst_before = worst_before.min(tet_quality(tt.map(|v| xa + ed.edge(a, v))));
+        worst_before = worst_before.min(tet_quality(tt.map(|v| m * (xa + ed.edge(a, v)))));
         vol_before += tet_volume(tt.map(|v| xa + ed.edge(a, v)));
         if tt.contains(&a) && tt.contains(&b) {
             continue;
         }
         vol_after += tet_volume(tt.map(|v| rel(ed, v)));
-        let q = tet_quality(tt.map(|v| rel(ed, v)));
+        let q = tet_quality(tt.map(|v| m * rel(ed, v)));
         if !(q > 0.0) {
             return false;
         }
@@ -241,7 +243,8 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
         let n_old = (old[1] - old[0]).cross(old[2] - old[0]);
         let n_new = (new[1] - new[0]).cross(new[2] - new[0]);
         if !(n_old.dot(n_new) > 0.0)
-            || tri_quality(new) < 0.5 * lim.min_quality.min(tri_quality(old))
+            || tri_quality(new.map(|x| m * x))
+                < 0.5 * lim.min_quality.min(tri_quality(old.map(|x| m * x)))
         {
             return false;
         }

@@ -26,6 +26,8 @@ pub struct MeshEditor {
     vtri: Vec<Vec<u32>>,
     vseg: Vec<Vec<u32>>,
     dead: Vec<bool>,
+    /// Scale of each axis in the meshing space (see [`super::RemeshSettings::metric`]).
+    pub metric: DVec3,
 }
 
 fn incident<const K: usize>(n: usize, elems: &[[u32; K]]) -> Vec<Vec<u32>> {
@@ -88,6 +90,7 @@ impl MeshEditor {
             vseg: incident(n, &complex.segs),
             dead: vec![false; n],
             complex,
+            metric: DVec3::ONE,
         }
     }
 
@@ -152,6 +155,20 @@ impl MeshEditor {
     #[inline]
     pub fn edge(&self, a: u32, b: u32) -> DVec3 {
         self.complex.edge(a, b)
+    }
+
+    /// Edge (a, b) in the meshing space, `metric ⊙ edge(a, b)`: the vector the remesher's
+    /// length decisions measure (split, collapse, snap).
+    #[inline]
+    pub fn medge(&self, a: u32, b: u32) -> DVec3 {
+        self.metric * self.edge(a, b)
+    }
+
+    /// The element `vs` in the meshing space (positions `metric ⊙ x`, minimum-image about
+    /// `vs[0]`): the shape whose quality, angles and altitudes the remesher judges.
+    pub fn mshape<const K: usize>(&self, vs: [u32; K]) -> [DVec3; K] {
+        let x0 = self.x(vs[0]);
+        vs.map(|v| self.metric * (x0 + self.edge(vs[0], v)))
     }
 
     /// Mean meshing length scale of the given particles.

@@ -10,8 +10,7 @@ use super::editor::MeshEditor;
 use super::quality::tet_quality;
 
 fn quality(ed: &MeshEditor, t: [u32; 4]) -> f64 {
-    let x0 = ed.x(t[0]);
-    tet_quality(t.map(|v| x0 + ed.edge(t[0], v)))
+    tet_quality(ed.mshape(t))
 }
 
 /// `t` reordered to positive orientation (swapping two vertices if needed).

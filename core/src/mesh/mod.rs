@@ -78,6 +78,15 @@ pub struct RemeshSettings {
     pub min_dihedral_deg: f64,
     /// Whether vertex snapping is on.
     pub snap: bool,
+    /// Scale of x, y and z in the meshing space (1, 1, 1 = isotropic). Every decision of
+    /// the remesher — edge lengths against h̄ (split, collapse, snap), tet and triangle
+    /// quality, dihedral angles, altitudes — is measured on `metric ⊙ x`; the operations
+    /// themselves (midpoints, merged positions, volumes, masses, thickness) stay in real
+    /// space, and a diagonal linear map keeps midpoints midpoints and volume ratios. A
+    /// thin layer meshed with `(1, 1, s)` keeps tets s times wider than high, as a
+    /// lubrication flow asks (the Huppert puddle), at 1/s² of the isotropic count; length
+    /// scales are then meshing-space lengths (horizontal ones, for this metric).
+    pub metric: glam::DVec3,
 }
 
 impl Default for RemeshSettings {
@@ -94,6 +103,7 @@ impl Default for RemeshSettings {
             improve_quality: 0.2,
             min_dihedral_deg: 1.0,
             snap: true,
+            metric: glam::DVec3::ONE,
         }
     }
 }
@@ -145,7 +155,8 @@ impl RemeshReport {
     }
 }
 
-/// Unique edges of the live elements with their lengths, sorted by (length, a, b).
+/// Unique edges of the live elements with their meshing-space lengths, sorted by
+/// (length, a, b).
 fn edges(ed: &MeshEditor) -> Vec<(f64, u32, u32)> {
     // Each edge once, as (a, b) with a < b in (a, b) order, from every particle's own
     // incidence (one small sort per particle instead of one sort of every tet's six edges).
@@ -165,7 +176,7 @@ fn edges(ed: &MeshEditor) -> Vec<(f64, u32, u32)> {
         }
         ring.sort_unstable();
         ring.dedup();
-        out.extend(ring.iter().map(|&b| (ed.edge(a, b).length(), a, b)));
+        out.extend(ring.iter().map(|&b| (ed.medge(a, b).length(), a, b)));
     }
     out.sort_by(by_key_then_ids);
     out
@@ -206,6 +217,7 @@ pub fn remesh_observed(
     after: &mut dyn FnMut(&MeshEditor, &'static str),
 ) -> (Complex, Lineage, RemeshReport) {
     let mut ed = MeshEditor::new(complex);
+    ed.metric = s.metric;
     // Thickness as the particles' mass implies it now (it was last set before advection).
     ed.settle_all_thickness();
     let mut r = RemeshReport::default();
@@ -274,7 +286,7 @@ pub fn remesh_observed(
         if ed.is_dead(a) || ed.is_dead(b) || !ed.adjacent(a, b) {
             continue;
         }
-        let len = ed.edge(a, b).length();
+        let len = ed.medge(a, b).length();
         if len >= s.c_coll * ed.mean_h(&[a, b]) {
             continue;
         }
@@ -303,7 +315,7 @@ pub fn remesh_observed(
         let mut es: Vec<(f64, u32, u32)> = Vec::new();
         for i in 0..4 {
             for j in i + 1..4 {
-                es.push((ed.edge(tt[i], tt[j]).length(), tt[i], tt[j]));
+                es.push((ed.medge(tt[i], tt[j]).length(), tt[i], tt[j]));
             }
         }
         es.sort_by(by_key_then_ids);
@@ -324,8 +336,7 @@ pub fn remesh_observed(
             continue;
         }
         let tt = ed.complex.tets[t as usize];
-        let x0 = ed.x(tt[0]);
-        let p = tt.map(|v| x0 + ed.edge(tt[0], v));
+        let p = ed.mshape(tt);
         // A flat tet with two or more boundary faces is where the volume itself has become
         // thin: it turns into sheet. Elsewhere only the hopeless ones go (what flips and
         // collapses could not fix), since their faces are shared and deleting them loses
@@ -356,8 +367,7 @@ pub fn remesh_observed(
             continue;
         }
         let ff = ed.complex.tris[f as usize];
-        let x0 = ed.x(ff[0]);
-        let p = ff.map(|v| x0 + ed.edge(ff[0], v));
+        let p = ed.mshape(ff);
         let hbar = ed.mean_h(&ff);
         let shortest = (0..3)
             .map(|k| (p[(k + 1) % 3] - p[k]).length())
@@ -378,7 +388,5 @@ pub fn remesh_observed(
 }
 
 fn quality_of(ed: &MeshEditor, t: u32) -> f64 {
-    let tt = ed.complex.tets[t as usize];
-    let x0 = ed.x(tt[0]);
-    quality::tet_quality(tt.map(|v| x0 + ed.edge(tt[0], v)))
+    quality::tet_quality(ed.mshape(ed.complex.tets[t as usize]))
 }

@@ -35,15 +35,18 @@ pub fn snap_pass(
         &ed.complex.domain,
         &ids,
         &ed.complex.particles.x,
-        c_snap * hmax,
+        // Meshing-space distance is at least the smallest metric scale times the real one.
+        c_snap * hmax / ed.metric.min_element(),
     );
     let mut touched = vec![false; n as usize];
     let mut count = 0;
-    for (d, i, j) in pairs {
+    for (_, i, j) in pairs {
         if touched[i as usize] || touched[j as usize] {
             continue;
         }
         let hbar = ed.mean_h(&[i, j]);
+        // In the meshing space (the same bits as `d` when the metric is isotropic).
+        let d = ed.medge(i, j).length();
         if d >= c_snap * hbar || ed.adjacent(i, j) {
             continue;
         }
@@ -85,9 +88,10 @@ pub fn try_snap(ed: &mut MeshEditor, i: u32, j: u32, min_quality: f64) -> bool {
     let valid = |ed: &MeshEditor, x: DVec3| -> bool {
         for &t in ed.tets_of(i).iter().chain(ed.tets_of(j)) {
             let tt = ed.complex.tets[t as usize];
-            let before = tet_quality(tt.map(|v| xi + ed.edge(i, v)));
+            let m = ed.metric;
+            let before = tet_quality(tt.map(|v| m * (xi + ed.edge(i, v))));
             let after = tet_quality(tt.map(|v| {
-                if v == i || v == j {
+                m * if v == i || v == j {
                     x
                 } else {
                     xi + ed.edge(i, v)

@@ -41,6 +41,10 @@ pub struct RemeshSpec {
     pub near_solid_distance: Option<f64>,
     /// Length-scale factor near solids.
     pub near_solid_factor: Option<f64>,
+    /// Scale of x, y, z in the meshing space (default [1, 1, 1]; see
+    /// [`RemeshSettings::metric`]): `[1, 1, 4]` meshes a thin layer with tets 4 times wider
+    /// than high. Length scales are meshing-space lengths.
+    pub metric: Option<[f64; 3]>,
 }
 
 fn yes() -> bool {
@@ -158,6 +162,16 @@ impl RemeshSpec {
                 .unwrap_or(d.min_quality),
             ..d
         };
+        let metric = match self.metric {
+            None => d.metric,
+            Some(m) => {
+                for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                    check(file, &format!("metric.{axis}"), Some(m[k]), 0.01, 100.0)?;
+                }
+                DVec3::from_array(m)
+            }
+        };
+        let s = RemeshSettings { metric, ..s };
         let sheet = check(file, "sheet_factor", self.sheet_factor, 0.01, 100.0)?.unwrap_or(1.0);
         let fil = check(file, "filament_factor", self.filament_factor, 0.01, 100.0)?.unwrap_or(1.0);
         let rules = LengthScaleRules {
@@ -264,5 +278,37 @@ impl SourceSpec {
         src.validate()
             .map_err(|e| invalid(file, key.clone(), e.to_string()))?;
         Ok(src)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(text: &str) -> RemeshSpec {
+        toml::from_str(text).expect("a [remesh] table")
+    }
+
+    #[test]
+    fn the_metric_reaches_the_settings() {
+        let (s, _) = spec("metric = [1.0, 1.0, 4.0]")
+            .build("scene.toml", vec![1e-3])
+            .unwrap()
+            .expect("remeshing on");
+        assert_eq!(s.metric, DVec3::new(1.0, 1.0, 4.0));
+        let (d, _) = spec("").build("scene.toml", vec![1e-3]).unwrap().unwrap();
+        assert_eq!(d.metric, DVec3::ONE);
+    }
+
+    #[test]
+    fn a_bad_metric_names_its_axis() {
+        let e = spec("metric = [1.0, 0.0, 4.0]")
+            .build("scene.toml", vec![1e-3])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("scene.toml") && e.contains("remesh.metric.y"),
+            "{e}"
+        );
     }
 }

@@ -534,7 +534,13 @@ impl Simulation {
     /// Measures the complex at the current positions and updates thickness (stage
     /// 'thickness'). Public so tests and output can inspect the same quantities.
     pub fn measure(&mut self) -> Result<Frame, StepError> {
-        let (geometry, volumes) = self.measure_volumes()?;
+        self.measure_at("measure")
+    }
+
+    /// [`Simulation::measure`] naming `stage` in a geometry error (an element the stage
+    /// before it left degenerate or inverted).
+    fn measure_at(&mut self, stage: &'static str) -> Result<Frame, StepError> {
+        let (geometry, volumes) = self.measure_volumes(stage)?;
         let inc = &self.topology.incidence;
         let dofs = &self.topology.dofs;
         let gn = ParticleGradient::new(GradientKind::Neumann, &self.complex, inc, &geometry, dofs);
@@ -639,7 +645,11 @@ impl Simulation {
         }
 
         // 2. Thickness update on the fixed topology, then the shared operators.
-        let mut frame = self.measure()?;
+        let mut frame = self.measure_at(if self.settings.remesh.is_some() {
+            "advect and remesh"
+        } else {
+            "advect"
+        })?;
         lap(&mut self.stage_times, "thickness");
 
         // 3. Viscosity from the shear rate of the current velocity.
@@ -666,7 +676,7 @@ impl Simulation {
             // solves must see the geometry as it now is, or the projection could not correct
             // the volume the push took until the next step.
             if before != self.complex.particles.x {
-                frame = self.measure()?;
+                frame = self.measure_at("contact")?;
             }
         }
         lap(&mut self.stage_times, "forces");
@@ -838,16 +848,19 @@ impl Simulation {
 
     /// Total control volume Σ W_n at the current positions (m³).
     pub fn volume(&mut self) -> Result<f64, StepError> {
-        Ok(self.measure_volumes()?.1.total_volume())
+        Ok(self.measure_volumes("measure")?.1.total_volume())
     }
 
     /// Element geometry and control volumes after the thickness update (the part of
     /// [`Simulation::measure`] that volumes need, without the operators).
-    fn measure_volumes(&mut self) -> Result<(ElementGeometry, ControlVolumes), StepError> {
+    fn measure_volumes(
+        &mut self,
+        stage: &'static str,
+    ) -> Result<(ElementGeometry, ControlVolumes), StepError> {
         let geometry = ElementGeometry::new(&self.complex).map_err(|e| StepError::Geometry {
             step: self.step_index,
             time: self.time,
-            stage: "advect",
+            stage,
             what: e.to_string(),
         })?;
         let inc = &self.topology.incidence;

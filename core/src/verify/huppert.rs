@@ -97,16 +97,24 @@ pub fn huppert_simulation_of(
     puddle_simulation(c, 1e-6 * dx, vec![canvas()], t_factor, cfl, remesh, r0)
 }
 
-/// The whole puddle of radius `r0` (centre height H0) on a lattice of cubes H0/`layers` on
-/// a side: isotropic, as the remesher's length scale asks, with no symmetry planes.
+/// The whole puddle of radius `r0` (centre height H0), `layers` layers of H0/`layers` at
+/// the centre on columns `stretch` times as wide, with no symmetry planes. Remeshing, if
+/// on, measures in the meshing space (1, 1, `stretch`) (see
+/// [`crate::mesh::RemeshSettings::metric`]), where these cells are cubes: 1 is isotropic.
 pub fn huppert_disk_simulation(
     r0: f64,
     layers: usize,
+    stretch: f64,
     remesh: Option<crate::mesh::RemeshSettings>,
 ) -> (crate::step::Simulation, f64) {
     let mut c = common::complex(Domain::OPEN);
-    let dx = H0 / layers as f64;
+    let dz = H0 / layers as f64;
+    let dx = stretch * dz;
     let cells = 2 * (r0 / dx).ceil() as usize;
+    let remesh = remesh.map(|r| crate::mesh::RemeshSettings {
+        metric: DVec3::new(1.0, 1.0, stretch),
+        ..r
+    });
     build::add_tet_puddle(
         &mut c,
         cells as f64 * dx / 2.0,
@@ -116,7 +124,7 @@ pub fn huppert_disk_simulation(
         RIM_CLAMP * H0,
         attr(RHO, crate::scene::spec::LATTICE_H * dx),
     );
-    puddle_simulation(c, PUSHED_MARGIN * dx, vec![canvas()], 8.0, None, remesh, r0)
+    puddle_simulation(c, PUSHED_MARGIN * dz, vec![canvas()], 8.0, None, remesh, r0)
 }
 
 /// The quarter x, y ≥ 0 of the Huppert puddle on a lattice of cubes (`layers` at the
@@ -234,11 +242,12 @@ pub fn run_huppert_remeshed(
 pub fn run_huppert_disk(
     r0: f64,
     layers: usize,
+    stretch: f64,
     t_factor: f64,
     remesh: Option<crate::mesh::RemeshSettings>,
 ) -> Result<HuppertRun, String> {
     let remeshed = remesh.is_some();
-    let (sim, t0) = huppert_disk_simulation(r0, layers, remesh);
+    let (sim, t0) = huppert_disk_simulation(r0, layers, stretch, remesh);
     run_puddle(sim, t0, t_factor, 1.0, !remeshed)
 }
 
