@@ -654,6 +654,15 @@ impl Scene {
         Ok(Simulation::new(complex, materials, solids, settings).with_sources(sources))
     }
 
+    /// The remesher's metric when remeshing is on, else (1, 1, 1) (see
+    /// [`crate::mesh::RemeshSettings::metric`]).
+    fn meshing_metric(&self) -> DVec3 {
+        match &self.remesh {
+            Some(r) if r.enabled => r.metric.map_or(DVec3::ONE, DVec3::from_array),
+            _ => DVec3::ONE,
+        }
+    }
+
     fn add_shape(
         &self,
         c: &mut Complex,
@@ -715,7 +724,10 @@ impl Scene {
                 let n = cells_n(3)?;
                 let cells = [n[0], n[1], n[2]];
                 let h = (max - min) / DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
-                attr.length_scale = sh.length_scale.unwrap_or(LATTICE_H * h.min_element());
+                // The cell's shortest side in the meshing space (`[remesh] metric`), so a
+                // layer of flat cells meshed in its own metric starts within the thresholds.
+                let m = self.meshing_metric();
+                attr.length_scale = sh.length_scale.unwrap_or(LATTICE_H * (m * h).min_element());
                 let period = c.domain.period;
                 let periodic = [0, 1, 2].map(|a| {
                     period[a] > 0.0 && ((max[a] - min[a]) - period[a]).abs() < 1e-9 * period[a]
@@ -726,14 +738,18 @@ impl Scene {
                 let center = need("center", sh.center)?;
                 let r = self.positive(&format!("{key}.radius"), sh.radius.unwrap_or(-1.0))?;
                 let n = cells_n(1)?[0];
-                attr.length_scale = sh.length_scale.unwrap_or(LATTICE_H * 2.0 * r / n as f64);
+                attr.length_scale = sh.length_scale.unwrap_or(
+                    LATTICE_H * 2.0 * r / n as f64 * self.meshing_metric().min_element(),
+                );
                 build::add_tet_ball(c, center, r, n, attr);
             }
             "dome" => {
                 let center = need("center", sh.center)?;
                 let r = self.positive(&format!("{key}.radius"), sh.radius.unwrap_or(-1.0))?;
                 let n = cells_n(1)?[0];
-                attr.length_scale = sh.length_scale.unwrap_or(LATTICE_H * 2.0 * r / n as f64);
+                attr.length_scale = sh.length_scale.unwrap_or(
+                    LATTICE_H * 2.0 * r / n as f64 * self.meshing_metric().min_element(),
+                );
                 build::add_tet_dome(c, center, r, n, attr);
             }
             "sheet" => {
