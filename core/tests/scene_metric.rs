@@ -48,3 +48,13 @@ fn a_flat_block_takes_its_length_scale_from_the_metric() {
     let (_, _, report) = remesh(sim.complex.clone(), &sim.settings.remesh.expect("on"));
     assert!(report.splits > 0, "{report:?}");
 }
+
+#[test]
+fn a_bad_metric_stops_the_build_before_the_shapes_use_it() {
+    let mut s = Scene::parse(&scene("metric = [1.0, 1.0, 0.0]"), "flat.toml").expect("parses");
+    let e = s.build().err().expect("an error").to_string();
+    assert!(
+        e.contains("flat.toml") && e.contains("remesh.metric.z"),
+        "{e}"
+    );
+}

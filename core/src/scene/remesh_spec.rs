@@ -123,6 +123,20 @@ fn check(
 }
 
 impl RemeshSpec {
+    /// `metric`, validated (each axis in [0.01, 100]); (1, 1, 1) when absent or when
+    /// remeshing is off. The shapes' default length scales need it before [`Self::build`].
+    pub fn metric(&self, file: &str) -> Result<DVec3, SceneError> {
+        match self.metric {
+            Some(m) if self.enabled => {
+                for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                    check(file, &format!("metric.{axis}"), Some(m[k]), 0.01, 100.0)?;
+                }
+                Ok(DVec3::from_array(m))
+            }
+            _ => Ok(DVec3::ONE),
+        }
+    }
+
     /// The remesher settings and length-scale rules; `base` is each material's base length
     /// scale (m).
     pub fn build(
@@ -162,16 +176,10 @@ impl RemeshSpec {
                 .unwrap_or(d.min_quality),
             ..d
         };
-        let metric = match self.metric {
-            None => d.metric,
-            Some(m) => {
-                for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-                    check(file, &format!("metric.{axis}"), Some(m[k]), 0.01, 100.0)?;
-                }
-                DVec3::from_array(m)
-            }
+        let s = RemeshSettings {
+            metric: self.metric(file)?,
+            ..s
         };
-        let s = RemeshSettings { metric, ..s };
         let sheet = check(file, "sheet_factor", self.sheet_factor, 0.01, 100.0)?.unwrap_or(1.0);
         let fil = check(file, "filament_factor", self.filament_factor, 0.01, 100.0)?.unwrap_or(1.0);
         let rules = LengthScaleRules {

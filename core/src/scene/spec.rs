@@ -656,11 +656,10 @@ impl Scene {
 
     /// The remesher's metric when remeshing is on, else (1, 1, 1) (see
     /// [`crate::mesh::RemeshSettings::metric`]).
-    fn meshing_metric(&self) -> DVec3 {
-        match &self.remesh {
-            Some(r) if r.enabled => r.metric.map_or(DVec3::ONE, DVec3::from_array),
-            _ => DVec3::ONE,
-        }
+    fn meshing_metric(&self) -> Result<DVec3, SceneError> {
+        self.remesh
+            .as_ref()
+            .map_or(Ok(DVec3::ONE), |r| r.metric(&self.file))
     }
 
     fn add_shape(
@@ -726,7 +725,7 @@ impl Scene {
                 let h = (max - min) / DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
                 // The cell's shortest side in the meshing space (`[remesh] metric`), so a
                 // layer of flat cells meshed in its own metric starts within the thresholds.
-                let m = self.meshing_metric();
+                let m = self.meshing_metric()?;
                 attr.length_scale = sh.length_scale.unwrap_or(LATTICE_H * (m * h).min_element());
                 let period = c.domain.period;
                 let periodic = [0, 1, 2].map(|a| {
@@ -739,7 +738,7 @@ impl Scene {
                 let r = self.positive(&format!("{key}.radius"), sh.radius.unwrap_or(-1.0))?;
                 let n = cells_n(1)?[0];
                 attr.length_scale = sh.length_scale.unwrap_or(
-                    LATTICE_H * 2.0 * r / n as f64 * self.meshing_metric().min_element(),
+                    LATTICE_H * 2.0 * r / n as f64 * self.meshing_metric()?.min_element(),
                 );
                 build::add_tet_ball(c, center, r, n, attr);
             }
@@ -748,7 +747,7 @@ impl Scene {
                 let r = self.positive(&format!("{key}.radius"), sh.radius.unwrap_or(-1.0))?;
                 let n = cells_n(1)?[0];
                 attr.length_scale = sh.length_scale.unwrap_or(
-                    LATTICE_H * 2.0 * r / n as f64 * self.meshing_metric().min_element(),
+                    LATTICE_H * 2.0 * r / n as f64 * self.meshing_metric()?.min_element(),
                 );
                 build::add_tet_dome(c, center, r, n, attr);
             }

@@ -531,8 +531,9 @@ impl Simulation {
         Ok(())
     }
 
-    /// Measures the complex at the current positions and updates thickness (stage
-    /// 'thickness'). Public so tests and output can inspect the same quantities.
+    /// Measures the complex at the current positions and updates thickness (a geometry
+    /// error names the stage 'measure'). Public so tests and output can inspect the same
+    /// quantities.
     pub fn measure(&mut self) -> Result<Frame, StepError> {
         self.measure_at("measure")
     }
