@@ -304,11 +304,19 @@ fn main() {
             if guard.0.is_finite() {
                 let tet = c.tets[guard.1];
                 let alt = furrow_core::mesh::quality::tet_min_altitude(tet.map(|i| x[i as usize]));
+                let m = sim
+                    .settings
+                    .remesh
+                    .as_ref()
+                    .map_or(glam::DVec3::ONE, |r| r.metric);
+                let mp = tet.map(|i| m * x[i as usize]);
                 println!(
-                    "  guard dt {:.2e} alt {:.2e} q {:.3} at {}",
+                    "  guard dt {:.2e} alt {:.2e} q {:.3} metric q {:.3} dih {:.2} deg at {}",
                     guard.0,
                     alt,
                     furrow_core::mesh::quality::tet_quality(tet.map(|i| x[i as usize])),
+                    furrow_core::mesh::quality::tet_quality(mp),
+                    furrow_core::mesh::quality::tet_min_dihedral_deg(mp),
                     tet.iter().map(|&i| rz(i)).collect::<Vec<_>>().join(" ")
                 );
             }
@@ -383,7 +391,7 @@ fn main() {
         if sim.step_index % every == 0 {
             let r = &sim.remesh_report;
             println!(
-                "{:5} t/t0 {:.4} dt {:.2e} n {} tets {} tris {} segs {} hc {:.4e} rN {:.4e} rM {:.4e} front {:.4e} base {:.4e} vmax {:.2e} | split {} coll {} snap {} flip {} flat {}",
+                "{:5} t/t0 {:.4} dt {:.2e} n {} tets {} tris {} segs {} hc {:.4e} rN {:.4e} rM {:.4e} front {:.4e} base {:.4e} vmax {:.2e} | split {} coll {} snap {} flip {} flat {} sliver {}",
                 sim.step_index,
                 sim.time / t0,
                 sim.time - t_before,
@@ -401,7 +409,8 @@ fn main() {
                 r.collapses,
                 r.snaps,
                 r.flips,
-                r.tets_flattened
+                r.tets_flattened,
+                r.slivers_removed
             );
         }
     }

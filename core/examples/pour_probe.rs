@@ -5,7 +5,7 @@
 //! `cargo run --release -p furrow-core --example pour_probe`
 //!
 //! Environment: `SOURCES=1,2` keeps only those sources (0-based); `CFL=…` and `MAXDT=…`
-//! override the scene; `NOREMESH=1` turns remeshing off; `TEND=…` stops early; `EVERY=n`
+//! override the scene; `NOREMESH=1` turns remeshing off; `CSNAP=…` overrides the snap threshold; `TEND=…` stops early; `EVERY=n`
 //! prints every n-th step; `VOL=1` adds the volume error of `pour-codims` to each printed
 //! step (`OPS=1` also the remesh operations since the last printed step); `QUICK=1` runs the quick variant; `CASE=1` runs the
 //! `pour-codims` verification case instead and prints its figures.
@@ -48,6 +48,9 @@ fn main() {
     }
     if let Some(c) = env("VC") {
         scene.simulation.volume_correction = c;
+    }
+    if let (Some(c), Some(r)) = (env::<f64>("CSNAP"), scene.remesh.as_mut()) {
+        r.c_snap = Some(c);
     }
     if std::env::var("NOREMESH").is_ok() {
         scene.remesh = None;
@@ -104,7 +107,38 @@ fn main() {
             } else {
                 String::new()
             };
-            let drift = drift + &ops;
+            // VOLSPLIT=1: Σ (W − m/ρ) over pure-tet, mixed (tet and sheet or filament) and
+            // pure codimensional particles, relative to Σ m/ρ.
+            let split = if std::env::var("VOLSPLIT").is_ok() && r.is_ok() {
+                match sim.measure() {
+                    Ok(frame) => {
+                        let cv = &frame.volumes;
+                        let q = &sim.complex.particles;
+                        let mv: f64 = q.mass.iter().zip(&q.density).map(|(m, r)| m / r).sum();
+                        let mut parts = [0.0f64; 3];
+                        for i in 0..q.len() {
+                            let e = cv.w[i] - q.mass[i] / q.density[i];
+                            let codim = cv.tri_share[i] > 0.0 || cv.seg_share[i] > 0.0;
+                            let k = match (cv.tet_share[i] > 0.0, codim) {
+                                (true, false) => 0,
+                                (true, true) => 1,
+                                _ => 2,
+                            };
+                            parts[k] += e;
+                        }
+                        format!(
+                            " tet {:+.2e} mixed {:+.2e} codim {:+.2e}",
+                            parts[0] / mv,
+                            parts[1] / mv,
+                            parts[2] / mv
+                        )
+                    }
+                    Err(_) => String::new(),
+                }
+            } else {
+                String::new()
+            };
+            let drift = drift + &ops + &split;
             let p = &sim.complex.particles;
             let (_, nt, nf, ns, np) = sim.complex.counts(&sim.topology().incidence);
             let pr: Vec<String> = stats

@@ -5,7 +5,9 @@
 //!
 //! One pass of [`remesh`] runs after advection each step, in this order: rupture of thin
 //! sheets and filaments; snap; split; collapse; quality (flips, then collapse of the worst
-//! edge, then flattening of what is still flat); cap triangles to segments; cleanup
+//! edge, then flattening of what is still flat, except that a flat tet lying on the
+//! volume's surface is removed and its volume given back to its neighbours
+//! ([`remove_sliver`]) rather than left as a flap of sheet); cap triangles to segments; cleanup
 //! (maximality and duplicates). Every operation is local, edits go through
 //! [`editor::MeshEditor`], and particle attributes change only through the mutation path of
 //! [`crate::complex::mutation`], which also records each particle's parents. The pass first
@@ -39,6 +41,7 @@ pub mod flip_tets;
 pub mod invariants;
 pub mod length_scale;
 pub mod quality;
+pub mod remove_sliver;
 pub mod snap_vertices;
 pub mod spatial_hash;
 pub mod split_edge;
@@ -121,6 +124,9 @@ pub struct RemeshReport {
     pub flips: usize,
     /// Tets turned into triangles.
     pub tets_flattened: usize,
+    /// Surface slivers removed, their volume given back to their neighbours (instead of a
+    /// flap of sheet on the volume's surface; see [`remove_sliver`]).
+    pub slivers_removed: usize,
     /// Cap triangles turned into segments.
     pub triangles_thinned: usize,
     /// Triangles removed by sheet rupture.
@@ -140,6 +146,7 @@ impl std::ops::AddAssign for RemeshReport {
         self.snaps += r.snaps;
         self.flips += r.flips;
         self.tets_flattened += r.tets_flattened;
+        self.slivers_removed += r.slivers_removed;
         self.triangles_thinned += r.triangles_thinned;
         self.triangles_ruptured += r.triangles_ruptured;
         self.segments_ruptured += r.segments_ruptured;
@@ -354,7 +361,10 @@ pub fn remesh_observed(
         let flat = (quality::tet_quality(p) < 0.5
             && quality::tet_min_dihedral_deg(p) < s.min_dihedral_deg)
             || (quality::tet_min_altitude(p) < s.c_flat * ed.mean_h(&tt) && boundary_faces() >= 2);
-        if flat {
+        if flat && remove_sliver::try_remove_surface_sliver(&mut ed, t) {
+            r.slivers_removed += 1;
+            after(&ed, "remove surface sliver");
+        } else if flat {
             transitions::flatten_tet(&mut ed, t);
             r.tets_flattened += 1;
             after(&ed, "flatten tet");

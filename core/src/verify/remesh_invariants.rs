@@ -622,6 +622,11 @@ fn run(seed: u64, tets: bool, steps: usize, speed: f64, st: &mut Stats) {
             ("snap", rep.snaps, n("snap")),
             ("flip", rep.flips, n("flip")),
             ("flatten tet", rep.tets_flattened, n("flatten tet")),
+            (
+                "remove surface sliver",
+                rep.slivers_removed,
+                n("remove surface sliver"),
+            ),
             ("thin triangle", rep.triangles_thinned, n("thin triangle")),
             ("droplet", rep.droplets, n("droplet")),
             (
@@ -685,13 +690,14 @@ fn run(seed: u64, tets: bool, steps: usize, speed: f64, st: &mut Stats) {
 fn ops_text(st: &Stats) -> String {
     let r = &st.report;
     format!(
-        "{} splits, {} collapses, {} snaps, {} flips, {} tets flattened, {} triangles thinned, \
-         {} droplets, {} triangles ruptured, {} segments ruptured, {} cleaned",
+        "{} splits, {} collapses, {} snaps, {} flips, {} tets flattened, {} surface slivers \
+         removed, {} triangles thinned, {} droplets, {} triangles ruptured, {} segments ruptured, {} cleaned",
         r.splits,
         r.collapses,
         r.snaps,
         r.flips,
         r.tets_flattened,
+        r.slivers_removed,
         r.triangles_thinned,
         r.droplets,
         r.triangles_ruptured,

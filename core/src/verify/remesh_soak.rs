@@ -150,7 +150,7 @@ pub fn case(quick: bool) -> Vec<CaseResult> {
          dihedral after any step {:.2}° (≥ 1°); final tets {} tris {} segs {} points {}; \
          final min dihedral {:.2}°, quality min {:.3} mean {:.3}, dihedral histogram \
          [0,1,5,10,20,30,40,50,60]° {:?}; ops: {} splits, {} collapses, {} snaps, {} flips, \
-         {} tets flattened, {} triangles thinned{}",
+         {} tets flattened, {} surface slivers removed, {} triangles thinned{}",
         run.particles,
         run.steps,
         steps,
@@ -170,6 +170,7 @@ pub fn case(quick: bool) -> Vec<CaseResult> {
         run.ops.snaps,
         run.ops.flips,
         run.ops.tets_flattened,
+        run.ops.slivers_removed,
         run.ops.triangles_thinned,
         run.fault
             .as_ref()

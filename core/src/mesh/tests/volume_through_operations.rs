@@ -250,3 +250,90 @@ fn flattening_a_wedge_keeps_its_volume_whichever_side_is_free() {
         );
     }
 }
+
+/// Regression (the remeshed Huppert puddle): a flat tet lying on the volume's surface —
+/// one side's faces all on neighbouring tets — became a flap of sheet on that surface with
+/// almost no thickness, whose particles the projection kicked to mm/s. It is now removed
+/// and its volume given back by moving its vertices: no triangle, the measured volume
+/// exact, and every vertex moved by less than the sliver's own thickness.
+#[test]
+fn a_surface_sliver_is_removed_with_its_volume_given_back() {
+    use crate::mesh::quality::tet_min_altitude;
+    use crate::mesh::remove_sliver::try_remove_surface_sliver;
+    for side in 0..2 {
+        let c = sliver_with_neighbours_on(side);
+        let x_before = c.particles.x.clone();
+        let t0 = c.tets[0];
+        let thickness = tet_min_altitude(t0.map(|i| c.particles.x[i as usize]));
+        let mass = c.particles.total_mass();
+        let mut removed = false;
+        let mut after_c = None;
+        let (before, after) = volume_through(c, |ed| {
+            removed = try_remove_surface_sliver(ed, 0);
+            after_c = Some(ed.snapshot());
+        });
+        assert!(removed, "neighbours on side {side}: not removed");
+        let c = after_c.expect("snapshot");
+        assert!(
+            c.tris.is_empty(),
+            "neighbours on side {side}: a flap was made"
+        );
+        assert!(
+            ((after - before) / before).abs() <= 1e-12,
+            "neighbours on side {side}: volume {before:e} -> {after:e} m³"
+        );
+        assert!((c.particles.total_mass() - mass).abs() <= 1e-15 * mass);
+        for &i in &t0 {
+            let moved = (c.particles.x[i as usize] - x_before[i as usize]).length();
+            assert!(
+                moved < thickness,
+                "neighbours on side {side}: vertex {i} moved {moved:e} m, sliver {thickness:e} m thick"
+            );
+        }
+    }
+}
+
+/// A flat tet with no neighbours is a sheet-to-be, not a surface sliver: it is left to the
+/// flattening.
+#[test]
+fn a_lone_flat_tet_is_not_a_surface_sliver() {
+    use crate::mesh::remove_sliver::try_remove_surface_sliver;
+    let mut c = sliver_with_neighbours_on(0);
+    c.tets.truncate(1);
+    let mut ed = MeshEditor::new(c);
+    assert!(!try_remove_surface_sliver(&mut ed, 0));
+}
+
+/// Regression (the quick soak): a cap over a vertex whose only tet it is — its three small
+/// faces free, its big face on a neighbour — was removed as a surface sliver; the apex
+/// became a droplet carrying m/ρ while its tet share was also given back (+2.3e-5 of the
+/// ball's volume in one operation). Such a cap is left to the flattening.
+#[test]
+fn a_cap_over_a_lone_vertex_is_not_a_surface_sliver() {
+    use crate::mesh::remove_sliver::try_remove_surface_sliver;
+    let mut c = Complex::default();
+    for x in [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.3, 0.3, 0.02],
+        [0.3, 0.3, -0.6],
+    ] {
+        add(&mut c, x);
+    }
+    let pos = |t: &[u32; 4], c: &Complex| t.map(|i| c.particles.x[i as usize]);
+    let mut cap = [0u32, 1, 2, 3];
+    if tet_volume(pos(&cap, &c)) < 0.0 {
+        cap.swap(1, 2);
+    }
+    let mut below = [0u32, 1, 2, 4];
+    if tet_volume(pos(&below, &c)) < 0.0 {
+        below.swap(1, 2);
+    }
+    c.tets.push(cap);
+    c.tets.push(below);
+    make_consistent(&mut c, &|_| 0.0, 0.0);
+    let mut ed = MeshEditor::new(c);
+    assert!(!try_remove_surface_sliver(&mut ed, 0));
+    assert_eq!(ed.tets_of(3).len(), 1, "the apex keeps its tet");
+}
