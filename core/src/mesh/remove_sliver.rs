@@ -24,7 +24,7 @@
 use glam::DVec3;
 
 use super::editor::MeshEditor;
-use super::quality::tet_quality;
+use super::quality::{tet_quality, tet_volume};
 use super::transitions::{FACES, cover_sides};
 
 /// Newton iterations on the volume (each gains about the move's relative size squared).
@@ -93,11 +93,10 @@ pub fn try_remove_surface_sliver(ed: &mut MeshEditor, t: u32) -> bool {
             None => x0 + ed.edge(tt[0], v),
         })
     };
-    let volume = |q: [DVec3; 4]| (q[1] - q[0]).dot((q[2] - q[0]).cross(q[3] - q[0])) / 6.0;
     let measured = |moved: &[DVec3; 4]| {
         star.iter()
             .zip(&weights)
-            .map(|(&s, &w)| w * volume(shape(moved, s)))
+            .map(|(&s, &w)| w * tet_volume(shape(moved, s)))
             .sum::<f64>()
     };
     let lost = weight(ed, tt) * v_s;
@@ -178,7 +177,6 @@ mod tests {
             DVec3::new(0.2, 0.9, 0.1),
             DVec3::new(0.3, 0.2, 1.1),
         ];
-        let vol = |q: [DVec3; 4]| (q[1] - q[0]).dot((q[2] - q[0]).cross(q[3] - q[0])) / 6.0;
         for j in 0..4 {
             let g = volume_gradient(q, j);
             for axis in 0..3 {
@@ -187,7 +185,7 @@ mod tests {
                 let (mut a, mut b) = (q, q);
                 a[j] += e;
                 b[j] -= e;
-                let fd = (vol(a) - vol(b)) / 2e-6;
+                let fd = (tet_volume(a) - tet_volume(b)) / 2e-6;
                 assert!(
                     (fd - g[axis]).abs() < 1e-9,
                     "vertex {j} axis {axis}: {fd} vs {}",
