@@ -69,14 +69,15 @@ pub fn try_remove_surface_sliver(ed: &mut MeshEditor, t: u32) -> bool {
     // quarters of its vertices whose W_n is its geometry — tet-only particles, and sheet or
     // filament particles whose tet share already exceeds m/ρ (λ = 0). A sheet particle with
     // λ > 0 keeps W_n = m/ρ whatever its tets do, so its share needs no giving back.
-    let mut around: Vec<u32> = star
+    // The particles whose elements the move changes: the sliver's vertices and their
+    // neighbours (every vertex of the star among them).
+    let mut group: Vec<u32> = tt
         .iter()
-        .flat_map(|&s| ed.complex.tets[s as usize])
-        .chain(tt)
+        .flat_map(|&v| ed.neighbours(v).into_iter().chain([v]))
         .collect();
-    around.sort_unstable();
-    around.dedup();
-    ed.settle_thickness(&around);
+    group.sort_unstable();
+    group.dedup();
+    ed.settle_thickness(&group);
     let geometric = |ed: &MeshEditor, v: u32| {
         (ed.tris_of(v).is_empty() && ed.segs_of(v).is_empty())
             || ed.complex.particles.thickness[v as usize] <= 0.0
@@ -142,16 +143,6 @@ pub fn try_remove_surface_sliver(ed: &mut MeshEditor, t: u32) -> bool {
         ed.complex.particles.x[v as usize] = x;
     }
     // The codimensional particles whose elements moved re-solve their thickness.
-    let mut group: Vec<u32> = tt
-        .iter()
-        .flat_map(|&v| {
-            let mut n = ed.neighbours(v);
-            n.push(v);
-            n
-        })
-        .collect();
-    group.sort_unstable();
-    group.dedup();
     ed.settle_thickness(&group);
     true
 }
