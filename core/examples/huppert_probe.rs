@@ -36,6 +36,9 @@ fn main() {
         if let Some(v) = getf("SNAP") {
             r.snap = v > 0.0;
         }
+        if let Some(v) = getf("EMBEDDED") {
+            r.collapse_embedded_slivers = v > 0.0;
+        }
         r
     });
     let quarter = std::env::var("QUARTER").is_ok();
@@ -43,7 +46,14 @@ fn main() {
     if std::env::var("FIT").is_ok() {
         let clock = std::time::Instant::now();
         let disk: Option<f64> = getf("DISK");
-        let run = if let Some(r0) = getf("ANISO") {
+        if std::env::var("FIXED_END").is_ok() {
+            let (end, why) = furrow_core::verify::huppert::fixed_topology_end(layers, getf("SLIP"));
+            println!("fixed topology: {end:.3} t0 ({why})");
+            return;
+        }
+        let run = if std::env::var("CASE").is_ok() {
+            furrow_core::verify::huppert::run_huppert_remeshed_disk(layers, tf, getf("SLIP"))
+        } else if let Some(r0) = getf("ANISO") {
             furrow_core::verify::huppert::run_huppert_of(r0, cells, layers, tf)
         } else if let Some(r0) = disk {
             furrow_core::verify::huppert::run_huppert_disk(r0, layers, stretch, tf, remesh)
@@ -67,7 +77,13 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
     let (mut sim, t0) = if let Some(r0) = getf("DISK") {
-        furrow_core::verify::huppert::huppert_disk_simulation(r0, layers, stretch, remesh)
+        furrow_core::verify::huppert::huppert_disk_simulation_slip(
+            r0,
+            layers,
+            stretch,
+            remesh,
+            getf("SLIP"),
+        )
     } else if quarter {
         huppert_quarter_simulation(layers, remesh)
     } else {
@@ -325,7 +341,10 @@ fn main() {
             // Side view of the rim: edges of the tets whose centroid lies within ±1 mm of the
             // plane y = 0 (x > 0), projected on (x, z); z drawn 4× larger. Fast particles red.
             let (w, h) = (1600u32, 800u32);
-            let (x0, x1) = (0.016, 0.024);
+            let (x0, x1) = (
+                getf("PNG_X0").unwrap_or(0.016),
+                getf("PNG_X1").unwrap_or(0.024),
+            );
             let zmax = h as f64 * (x1 - x0) / (4.0 * w as f64);
             let mut img = image::RgbImage::new(w, h);
             let c = &sim.complex;
@@ -387,6 +406,33 @@ fn main() {
             let path = std::env::var("PNG").unwrap_or_else(|_| "/tmp/rim.png".into());
             img.save(&path).expect("png");
             println!("  wrote {path}: z up to {zmax:.2e} m");
+        }
+        if getf("FRONT").is_some() && sim.step_index % every == 0 {
+            // The particles beyond the contact line's radius less FRONT (m), by radius.
+            let mut near: Vec<(f64, usize)> =
+                p.x.iter()
+                    .enumerate()
+                    .map(|(i, x)| ((x.x * x.x + x.y * x.y).sqrt(), i))
+                    .filter(|(r, _)| *r > base - getf("FRONT").unwrap_or(0.0))
+                    .collect();
+            near.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for (r, i) in near.iter().rev().take(16) {
+                let x = p.x[*i];
+                println!(
+                    "  front p{i} r {r:.4e} th {:.1} z {:.3e} v ({:.1e} {:.1e} {:.1e}) tets {} {:?}",
+                    x.y.atan2(x.x).to_degrees(),
+                    x.z,
+                    p.v[*i].x,
+                    p.v[*i].y,
+                    p.v[*i].z,
+                    sim.complex
+                        .tets
+                        .iter()
+                        .filter(|t| t.contains(&(*i as u32)))
+                        .count(),
+                    sim.contact[*i]
+                );
+            }
         }
         if sim.step_index % every == 0 {
             let r = &sim.remesh_report;

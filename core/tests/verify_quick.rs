@@ -67,6 +67,11 @@ fn film_carreau() {
 }
 
 #[test]
+fn film_slip() {
+    check("film-slip");
+}
+
+#[test]
 fn film_bingham() {
     check("film-bingham");
 }
@@ -107,6 +112,11 @@ fn huppert() {
 }
 
 #[test]
+fn huppert_remeshed() {
+    check("huppert-remeshed");
+}
+
+#[test]
 fn every_case_has_a_test() {
     let tested = [
         "heat-tet",
@@ -117,8 +127,10 @@ fn every_case_has_a_test() {
         "film-newtonian",
         "film-carreau",
         "film-bingham",
+        "film-slip",
         "rest",
         "huppert",
+        "huppert-remeshed",
         "conservation",
         "remesh-invariants",
         "remesh-soak",

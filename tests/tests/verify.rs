@@ -12,8 +12,10 @@ const KNOWN: &[&str] = &[
     "film-newtonian",
     "film-carreau",
     "film-bingham",
+    "film-slip",
     "rest",
     "huppert",
+    "huppert-remeshed",
     "conservation",
 ];
 

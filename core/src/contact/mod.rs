@@ -31,6 +31,7 @@ pub use friction::{FrictionOutcome, apply_friction, friction_coefficient};
 pub use path::{AxisAngle, BasePose, Path, RigidPose};
 pub use resolve::{
     ContactReport, ContactSettings, PARALLEL_NORMALS, SURFACE_EPSILON, Touching, resolve_contacts,
+    resolve_contacts_slipping,
 };
 pub use shape::{DEFAULT_SHELL_HALF_THICKNESS, PreparedMesh, SolidShape};
 pub use solid::Solid;

@@ -148,6 +148,33 @@ pub fn resolve_contacts(
     contacts: &mut [Touching],
     settings: &ContactSettings,
 ) -> ContactReport {
+    resolve_contacts_slipping(
+        solids,
+        t,
+        positions,
+        velocities,
+        friction_coefficients,
+        contacts,
+        settings,
+        None,
+    )
+}
+
+/// [`resolve_contacts`] where the particles flagged in `slip_drag` (the tet particles,
+/// whose tangential traction on a Navier-slip solid the viscosity solve applies; see
+/// [`Solid::with_navier_slip`]) get no Coulomb friction from solids with a slip length.
+/// The others (sheet, filament and droplet particles) keep it there.
+#[allow(clippy::too_many_arguments)]
+pub fn resolve_contacts_slipping(
+    solids: &[Solid],
+    t: f64,
+    positions: &mut [DVec3],
+    velocities: &mut [DVec3],
+    friction_coefficients: &[f64],
+    contacts: &mut [Touching],
+    settings: &ContactSettings,
+    slip_drag: Option<&[bool]>,
+) -> ContactReport {
     let n = positions.len();
     assert_eq!(
         velocities.len(),
@@ -184,7 +211,12 @@ pub fn resolve_contacts(
                 report.max_penetration = report.max_penetration.max(-phi);
             }
             let v_solid = solid.point_velocity(x, t);
-            let mu_f = friction_coefficients[i] * solid.friction_scale;
+            let dragged = solid.slip_length.is_some() && slip_drag.is_some_and(|d| d[i]);
+            let mu_f = if dragged {
+                0.0
+            } else {
+                friction_coefficients[i] * solid.friction_scale
+            };
             let out = apply_friction(v, v_solid, normal, mu_f);
             v = out.velocity;
             approaching |= out.approaching;

@@ -60,6 +60,13 @@ pub struct Solid {
     /// a tank between such walls is not at rest (see `ops::tests::walls`).
     #[serde(skip)]
     pub viscous_wall: bool,
+    /// Navier slip length ℓ (m) of a [`Solid::viscous_wall`]: the viscosity solve puts the
+    /// wall shear stress τ = (μ/ℓ) u_t on the tet particles sliding on it (u_t the velocity
+    /// along the wall relative to it), instead of none. `None` (the default) is a
+    /// frictionless wall in the solve; Coulomb friction and sticking are separate
+    /// (`friction_scale`). Set from code ([`Solid::with_navier_slip`]).
+    #[serde(skip)]
+    pub slip_length: Option<f64>,
     #[serde(skip)]
     mesh_cache: OnceLock<Option<Arc<PreparedMesh>>>,
 }
@@ -72,6 +79,7 @@ impl PartialEq for Solid {
             && self.path == other.path
             && self.friction_scale == other.friction_scale
             && self.viscous_wall == other.viscous_wall
+            && self.slip_length == other.slip_length
     }
 }
 
@@ -85,6 +93,7 @@ impl Solid {
             path: Path::Static,
             friction_scale: 1.0,
             viscous_wall: false,
+            slip_length: None,
             mesh_cache: OnceLock::new(),
         }
     }
@@ -110,6 +119,18 @@ impl Solid {
     /// Makes the solid a wall in the viscosity solve too (see [`Solid::viscous_wall`]).
     pub fn with_viscous_wall(mut self) -> Self {
         self.viscous_wall = true;
+        self
+    }
+
+    /// Makes the solid a Navier-slip wall of slip length `slip_length` (m): a viscous wall
+    /// ([`Solid::with_viscous_wall`]) whose tangential traction on the tet particles
+    /// sliding on it is (μ/ℓ) u_t, in the viscosity solve, instead of Coulomb friction, so
+    /// a volume on it slides as far as its viscosity lets it and a contact line can move.
+    /// ℓ → 0 is no-slip, ℓ → ∞ a free-slip wall. Sheet, filament and droplet particles,
+    /// which that traction does not reach, keep the Coulomb friction (`friction_scale`).
+    pub fn with_navier_slip(mut self, slip_length: f64) -> Self {
+        self.viscous_wall = true;
+        self.slip_length = Some(slip_length);
         self
     }
 
@@ -238,6 +259,16 @@ impl Solid {
                 reason: "must be finite and >= 0",
             });
         }
+        if let Some(l) = self.slip_length
+            && !(l.is_finite() && l > 0.0)
+        {
+            return Err(ContactError::InvalidParameter {
+                solid: name.to_string(),
+                what: "slip_length",
+                value: l,
+                reason: "must be finite and > 0",
+            });
+        }
         Ok(())
     }
 
@@ -320,6 +351,21 @@ mod tests {
         bad.path = Path::Static;
         bad.friction_scale = -1.0;
         assert!(bad.validate().is_err());
+        bad.friction_scale = 1.0;
+        for l in [0.0, -1e-5, f64::NAN, f64::INFINITY] {
+            let slip = bad.clone().with_navier_slip(l);
+            assert!(
+                matches!(
+                    slip.validate(),
+                    Err(ContactError::InvalidParameter {
+                        what: "slip_length",
+                        ..
+                    })
+                ),
+                "slip length {l} accepted"
+            );
+        }
+        assert!(bad.clone().with_navier_slip(1e-5).validate().is_ok());
         // Empty mesh: error, and queries report no contact instead of panicking.
         let empty = Solid::new(
             "empty",

@@ -13,7 +13,9 @@
 //! complex into a non-manifold shape). Elements containing both ends disappear; where the
 //! image of one (the element with `a` dropped) is no longer part of anything, it stays as a
 //! free element of one dimension less, so a collapsing fin becomes a sheet and a collapsing
-//! sliver triangle a filament instead of vanishing.
+//! sliver triangle a filament instead of vanishing — unless `drop_flaps` is set and the image
+//! of a tet has all three vertices still in tets: that triangle would be a flap on the
+//! remaining volume, and goes.
 
 use glam::DVec3;
 
@@ -30,6 +32,9 @@ pub struct CollapseLimits {
     pub c_split: f64,
     /// Quality floor of the tets the collapse creates (volume–length measure).
     pub min_quality: f64,
+    /// Whether the image of a removed tet whose three vertices all keep tets is dropped
+    /// instead of kept as a triangle ([`super::RemeshSettings::collapse_embedded_slivers`]).
+    pub drop_flaps: bool,
 }
 
 fn sorted<const K: usize>(mut v: [u32; K]) -> [u32; K] {
@@ -297,6 +302,13 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
     ed.replace_vertex(a, b);
     ed.absorb(b, a, p_new);
     for f in tri_images {
+        // An image whose three vertices all keep tets would lie on (or in) the remaining
+        // volume: a flap of sheet of almost no thickness over its surface, unsupported from
+        // below, which the projection kicked to 0.75 m/s on the remeshed Huppert puddle.
+        // With `drop_flaps` it is dropped (the volume check above bounded what that loses).
+        if lim.drop_flaps && f.iter().all(|&v| !ed.tets_of(v).is_empty()) {
+            continue;
+        }
         if !ed.face_in_tet(f[0], f[1], f[2]) && !ed.has_tri(f) {
             ed.add_tri(f);
         }

@@ -90,6 +90,17 @@ pub struct RemeshSettings {
     /// lubrication flow asks (the Huppert puddle), at 1/s² of the isotropic count; length
     /// scales are then meshing-space lengths (horizontal ones, for this metric).
     pub metric: glam::DVec3,
+    /// Keep a thin volume a volume (off by default): a flat tet with at most one free face
+    /// is collapsed, along any of its edges and making edges up to
+    /// [`EMBEDDED_SLIVER_STRETCH`] times the split threshold, before it would be
+    /// flattened, and a collapse drops the image of a removed tet whose vertices all keep
+    /// tets instead of leaving it as a triangle. Either way the triangles would lie on or
+    /// in the volume, unsupported from below: on the remeshed Huppert puddle the
+    /// projection kicked them to 0.1–0.75 m/s (the physical speed is 1e-4 m/s). Off, a
+    /// glob dragged into sheets and filaments (`assets/strokes/glob-drag.json`) runs as
+    /// before; on, its last frame took minutes instead of seconds, which is not yet
+    /// understood.
+    pub collapse_embedded_slivers: bool,
 }
 
 impl Default for RemeshSettings {
@@ -107,6 +118,7 @@ impl Default for RemeshSettings {
             min_dihedral_deg: 1.0,
             snap: true,
             metric: glam::DVec3::ONE,
+            collapse_embedded_slivers: false,
         }
     }
 }
@@ -194,6 +206,11 @@ pub(crate) fn by_key_then_ids(x: &(f64, u32, u32), y: &(f64, u32, u32)) -> std::
     x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2))
 }
 
+/// How much longer than the split threshold the edges made by collapsing a flat tet with at
+/// most one free face may be (stage 5). At 1 such tets were left to the flattening on the
+/// remeshed Huppert puddle (every edge's collapse made an edge just over the threshold).
+pub const EMBEDDED_SLIVER_STRETCH: f64 = 2.0;
+
 /// Tries to collapse edge (a, b) in the preferred direction (the survivor is the boundary
 /// vertex, else the heavier, else the lower index), then the other.
 fn collapse_either(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimits) -> bool {
@@ -231,6 +248,7 @@ pub fn remesh_observed(
     let lim = CollapseLimits {
         c_split: s.c_split,
         min_quality: s.min_quality,
+        drop_flaps: s.collapse_embedded_slivers,
     };
     let thickness = |ed: &MeshEditor, vs: &[u32]| {
         vs.iter()
@@ -326,11 +344,33 @@ pub fn remesh_observed(
             }
         }
         es.sort_by(by_key_then_ids);
+        // With `collapse_embedded_slivers`: a flat tet with at most one free face is not
+        // where the volume has become thin (that is two free faces or more, below):
+        // flattening it would leave triangles on or in the volume, in a crack or over its
+        // surface, unsupported from below and kicked by the projection (the remeshed
+        // Huppert puddle's rim, from 1.5 t0). Its collapse may make edges up to
+        // EMBEDDED_SLIVER_STRETCH times the split threshold, which the next pass splits,
+        // and every edge is tried.
+        let embedded_flat = s.collapse_embedded_slivers
+            && quality::tet_min_dihedral_deg(ed.mshape(tt)) < s.min_dihedral_deg
+            && (0..4)
+                .filter(|&k| {
+                    let f = transitions::FACES[k].map(|i| tt[i]);
+                    ed.face_tet_count(f[0], f[1], f[2]) == 1
+                })
+                .count()
+                <= 1;
         let lim_q = CollapseLimits {
-            c_split: s.c_split,
+            c_split: if embedded_flat {
+                EMBEDDED_SLIVER_STRETCH * s.c_split
+            } else {
+                s.c_split
+            },
             min_quality: 0.0,
+            drop_flaps: s.collapse_embedded_slivers,
         };
-        for (_, a, b) in es.into_iter().take(2) {
+        let tried = if embedded_flat { 6 } else { 2 };
+        for (_, a, b) in es.into_iter().take(tried) {
             if collapse_either(&mut ed, a, b, &lim_q) {
                 r.collapses += 1;
                 after(&ed, "quality collapse");

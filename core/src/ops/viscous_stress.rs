@@ -21,8 +21,10 @@ use crate::solve::SolveError;
 /// - `tet_coef[t]` = Δt μ_t/ρ_t multiplies tet t's stress block;
 /// - `codim_metric[i]` = Δt μ_i/(ρ_i W^codim_i) weighs particle i's codimensional row of the
 ///   diffusion operator (`diffusion.row(i)` for `i < diffusion.particle_rows`);
-/// - each `(d, n, κ)` of `walls` adds the penalty κ n nᵀ to DOF d's diagonal block (a wall
-///   along the unit normal n; the caller adds κ n (n · v_wall) to the right-hand side).
+/// - each `(d, n, κ, c)` of `walls` adds κ n nᵀ + c (I − n nᵀ) to DOF d's diagonal block: a
+///   penalty κ on the velocity along the wall's unit normal n and a drag c along the wall
+///   (Navier slip; 0 for a frictionless wall). The caller adds the matching
+///   κ n (n · v_wall) + c (I − n nᵀ) v_wall to the right-hand side.
 #[allow(clippy::too_many_arguments)]
 pub fn assemble_viscosity_system(
     c: &Complex,
@@ -33,7 +35,7 @@ pub fn assemble_viscosity_system(
     tet_coef: &[f64],
     codim_metric: &[f64],
     fixed: &[bool],
-    walls: &[(u32, glam::DVec3, f64)],
+    walls: &[(u32, glam::DVec3, f64, f64)],
 ) -> Result<NormalMatrix, SolveError> {
     let n = dofs.len;
     let fixed3: Vec<bool> = (0..3 * n).map(|i| fixed[i / 3]).collect();
@@ -86,10 +88,15 @@ pub fn assemble_viscosity_system(
             }
         }
     }
-    for &(d, nrm, kappa) in walls {
+    for &(d, nrm, kappa, drag) in walls {
         for k in 0..3 {
             for l in k..3 {
-                tb.add(3 * d + k as u32, 3 * d + l as u32, kappa * nrm[k] * nrm[l]);
+                let along = if k == l { drag } else { 0.0 };
+                tb.add(
+                    3 * d + k as u32,
+                    3 * d + l as u32,
+                    (kappa - drag) * nrm[k] * nrm[l] + along,
+                );
             }
         }
     }

@@ -726,7 +726,18 @@ impl Simulation {
             })
             .collect();
         let mut touching = vec![contact::Touching::default(); p.len()];
-        contact::resolve_contacts(
+        // On a Navier-slip solid the viscosity solve drags the tet particles; the others
+        // keep the solid's Coulomb friction.
+        let slip_drag: Option<Vec<bool>> = self
+            .solids
+            .iter()
+            .any(|s| s.slip_length.is_some())
+            .then(|| {
+                (0..p.len())
+                    .map(|i| self.topology.incidence.codimension(i) == 0)
+                    .collect()
+            });
+        contact::resolve_contacts_slipping(
             &self.solids,
             self.time,
             &mut p.x,
@@ -734,6 +745,7 @@ impl Simulation {
             &mu_f,
             &mut touching,
             &self.settings.contact,
+            slip_drag.as_deref(),
         );
         for (i, t) in touching.into_iter().enumerate() {
             self.contact[i] = match t.nearest {
@@ -741,7 +753,10 @@ impl Simulation {
                 Some((normal, vs)) => {
                     let rel = p.v[i] - vs;
                     let vt = rel - rel.dot(normal) * normal;
-                    if vt.length() <= 1e-12 * (1.0 + vs.length()) {
+                    // A tet particle on a Navier-slip solid slides whatever its speed:
+                    // the viscosity solve, not a Dirichlet condition, sets it.
+                    let slips = slip_drag.as_ref().is_some_and(|d| d[i]);
+                    if !slips && vt.length() <= 1e-12 * (1.0 + vs.length()) {
                         p.v[i] = vs;
                         ContactState::Stuck {
                             normal,

@@ -104,16 +104,20 @@ pub fn fixed_dofs(sim: &Simulation) -> (Vec<bool>, Vec<DVec3>) {
 /// [`Solid::viscous_wall`]: crate::contact::Solid::viscous_wall
 pub const WALL_PENALTY: f64 = 1e6;
 
-/// Penalty terms `(DOF, normal, κ)` and their right-hand sides `(DOF, κ n (n · v_solid))`.
-type Walls = (Vec<(u32, DVec3, f64)>, Vec<(u32, DVec3)>);
+/// Wall terms `(DOF, normal, κ, c)` and their right-hand sides `(DOF, κ n (n · v_solid) +
+/// c (I − n nᵀ) v_solid)`.
+type Walls = (Vec<(u32, DVec3, f64, f64)>, Vec<(u32, DVec3)>);
 
 /// The walls of the viscosity solve: for each tet-vertex DOF whose particle slides within
-/// the contact margin of a solid flagged `viscous_wall`, `(d, n, κ)` with κ =
-/// [`WALL_PENALTY`] W_d, and the right-hand side κ n (n · v_solid) to go with it. Without
-/// them the solve sees the wall as a free surface (traction-free in every direction) and
-/// only the projection stops the normal motion: the fluid by the wall sags and the
-/// projection turns that into spurious flow along it.
-fn walls(sim: &Simulation, wd: &[f64]) -> Walls {
+/// the contact margin of a solid flagged `viscous_wall`, `(d, n, κ, c)` with κ =
+/// [`WALL_PENALTY`] W_d on the normal velocity and, on a Navier-slip wall of slip length ℓ,
+/// the tangential drag c = Δt μ A_d / (ℓ ρ_d) of the wall shear stress τ = (μ/ℓ) u_t on the
+/// particle's share A_d of the wetted wall (a third of each free tet face whose three
+/// vertices all touch the wall), μ the particle's viscosity. Without them the solve sees the
+/// wall as a free surface (traction-free in every direction) and only the projection stops
+/// the normal motion: the fluid by the wall sags and the projection turns that into
+/// spurious flow along it.
+fn walls(sim: &Simulation, wd: &[f64], rho_dof: &[f64], dt: f64) -> Walls {
     let mut walls = Vec::new();
     let mut rhs = Vec::new();
     if !sim.solids.iter().any(|s| s.viscous_wall) {
@@ -121,6 +125,21 @@ fn walls(sim: &Simulation, wd: &[f64]) -> Walls {
     }
     let dofs = &sim.topology.dofs;
     let margin = sim.settings.contact.margin;
+    let x = &sim.complex.particles.x;
+    let touching = |i: u32, solid: &crate::contact::Solid| {
+        matches!(sim.contact[i as usize], ContactState::Sliding { .. })
+            && solid.signed_distance(x[i as usize], sim.time).0 < margin
+    };
+    let wetted: Vec<Option<Vec<f64>>> = sim
+        .solids
+        .iter()
+        .map(|solid| {
+            solid
+                .slip_length
+                .filter(|_| solid.viscous_wall)
+                .map(|_| wetted_area(sim, |i| touching(i, solid)))
+        })
+        .collect();
     for d in 0..dofs.tet_len() {
         let DofKind::TetVertex(i) = dofs.kind(d) else {
             continue;
@@ -128,18 +147,72 @@ fn walls(sim: &Simulation, wd: &[f64]) -> Walls {
         if !matches!(sim.contact[i as usize], ContactState::Sliding { .. }) {
             continue;
         }
-        let x = sim.complex.particles.x[i as usize];
+        let xi = x[i as usize];
         let kappa = WALL_PENALTY * wd[d];
-        for solid in sim.solids.iter().filter(|s| s.viscous_wall) {
-            let (phi, n) = solid.signed_distance(x, sim.time);
+        for (solid, area) in sim.solids.iter().zip(&wetted) {
+            if !solid.viscous_wall {
+                continue;
+            }
+            let (phi, n) = solid.signed_distance(xi, sim.time);
             if phi < margin {
-                let vs = solid.point_velocity(x, sim.time);
-                walls.push((d as u32, n, kappa));
-                rhs.push((d as u32, kappa * n * n.dot(vs)));
+                let vs = solid.point_velocity(xi, sim.time);
+                let drag = match (solid.slip_length, area) {
+                    (Some(l), Some(a)) if rho_dof[d] > 0.0 => {
+                        dt * sim.viscosity[i as usize] * a[i as usize] / (l * rho_dof[d])
+                    }
+                    _ => 0.0,
+                };
+                walls.push((d as u32, n, kappa, drag));
+                let vt = vs - n * n.dot(vs);
+                rhs.push((d as u32, kappa * n * n.dot(vs) + drag * vt));
             }
         }
     }
     (walls, rhs)
+}
+
+/// Per particle, its share of the wetted wall: a third of the area of each free tet face
+/// (a face of one tet only) whose three vertices all satisfy `touching`.
+fn wetted_area(sim: &Simulation, touching: impl Fn(u32) -> bool) -> Vec<f64> {
+    let c = &sim.complex;
+    let mut faces: std::collections::HashMap<[u32; 3], u32> = std::collections::HashMap::new();
+    for tet in &c.tets {
+        if tet.iter().filter(|&&v| touching(v)).count() < 3 {
+            continue;
+        }
+        for skip in 0..4 {
+            let mut f = [0u32; 3];
+            let mut k = 0;
+            for (j, &v) in tet.iter().enumerate() {
+                if j != skip {
+                    f[k] = v;
+                    k += 1;
+                }
+            }
+            if f.iter().all(|&v| touching(v)) {
+                f.sort_unstable();
+                *faces.entry(f).or_insert(0) += 1;
+            }
+        }
+    }
+    let mut area = vec![0.0; c.particles.len()];
+    let x = &c.particles.x;
+    let mut free: Vec<[u32; 3]> = faces
+        .into_iter()
+        .filter(|&(_, n)| n == 1)
+        .map(|(f, _)| f)
+        .collect();
+    // Summed in a fixed order (HashMap iteration is not), so the bits do not depend on it.
+    free.sort_unstable();
+    for f in free {
+        let a = x[f[0] as usize];
+        let [ab, ac] = [f[1], f[2]].map(|v| c.domain.delta(a, x[v as usize]));
+        let third = ab.cross(ac).length() / 6.0;
+        for v in f {
+            area[v as usize] += third;
+        }
+    }
+    area
 }
 
 /// Per DOF, the implicit drag coefficient c_d = κΔt δ (averaged from the particles like any
@@ -230,7 +303,7 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
         Some((c, _)) => wd.iter().zip(c).map(|(w, c)| w * (1.0 + c)).collect(),
         None => wd.to_vec(),
     };
-    let (walls, wall_rhs) = walls(sim, &wd_drag);
+    let (walls, wall_rhs) = walls(sim, &wd_drag, &rho_dof, dt);
     let nm = assemble_viscosity_system(
         &sim.complex,
         &frame.geometry,

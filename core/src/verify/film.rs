@@ -53,6 +53,20 @@ pub fn run_film(
     viscous_time: f64,
     cfl: Option<f64>,
 ) -> Result<FilmRun, String> {
+    run_film_on(law, nz, viscous_time, cfl, None)
+}
+
+/// [`run_film`] on a canvas of Navier slip length `slip` (m) when given
+/// ([`Solid::with_navier_slip`]): the steady profile is the no-slip one plus the wall's slip
+/// speed u_s = τ_w ℓ/μ_w, τ_w = ρ g sin θ H the wall shear stress and μ_w the viscosity
+/// at that stress.
+pub fn run_film_on(
+    law: ViscosityLaw,
+    nz: usize,
+    viscous_time: f64,
+    cfl: Option<f64>,
+    slip: Option<f64>,
+) -> Result<FilmRun, String> {
     let cells_xy = 3;
     let dx = H / nz as f64;
     let lx = cells_xy as f64 * dx;
@@ -81,7 +95,11 @@ pub fn run_film(
     s.gravity = DVec3::new(G * THETA.sin(), 0.0, -G * THETA.cos());
     s.contact.margin = 1e-6 * dx;
     s.contact.mu_ref = 1e-3;
-    let mut sim = common::simulation(c, m, vec![canvas()], s);
+    let floor = match slip {
+        Some(l) => canvas().with_navier_slip(l),
+        None => canvas(),
+    };
+    let mut sim = common::simulation(c, m, vec![floor], s);
     let v0 = sim.volume().map_err(|e| e.to_string())?;
     let t_end = 8.0 * viscous_time;
     let clock = std::time::Instant::now();
@@ -101,7 +119,13 @@ pub fn run_film(
     let figures = super::common::RunFigures::collect(&sim, clock.elapsed().as_secs_f64());
     let v1 = sim.volume().map_err(|e| e.to_string())?;
     let gs = RHO * G * THETA.sin();
-    let profile = film_profile(&law, gs, H, 20_000);
+    let mut profile = film_profile(&law, gs, H, 20_000);
+    if let Some(l) = slip {
+        let tau_w = gs * H;
+        let mu_w = tau_w / super::profile::shear_rate_for_stress(&law, tau_w);
+        let u_s = tau_w * l / mu_w;
+        profile.iter_mut().for_each(|u| *u += u_s);
+    }
     let (mut num, mut den) = (0.0, 0.0);
     let mut max_vz: f64 = 0.0;
     for (x, v) in sim.complex.particles.x.iter().zip(&sim.complex.particles.v) {
@@ -136,8 +160,18 @@ pub fn run_film(
 }
 
 fn case(name: &str, law: ViscosityLaw, quick: bool, mu_slow: f64) -> Vec<CaseResult> {
+    case_on(name, law, quick, mu_slow, None)
+}
+
+fn case_on(
+    name: &str,
+    law: ViscosityLaw,
+    quick: bool,
+    mu_slow: f64,
+    slip: Option<f64>,
+) -> Vec<CaseResult> {
     let nz = if quick { 8 } else { 16 };
-    match run_film(law, nz, RHO * H * H / mu_slow, None) {
+    match run_film_on(law, nz, RHO * H * H / mu_slow, None, slip) {
         Ok(FilmRun {
             error: err,
             volume_drift: drift,
@@ -163,6 +197,19 @@ pub fn film_newtonian(quick: bool) -> Vec<CaseResult> {
         ViscosityLaw::Newtonian { mu: 20.0 },
         quick,
         20.0,
+    )
+}
+
+/// `film-slip`: the Nusselt film (μ = 20 Pa·s) on a Navier-slip canvas of slip length H/4,
+/// which slides at u_s = ρ g sin θ H²/(4μ), half the no-slip film's surface speed, under the
+/// parabola.
+pub fn film_slip(quick: bool) -> Vec<CaseResult> {
+    case_on(
+        "film-slip",
+        ViscosityLaw::Newtonian { mu: 20.0 },
+        quick,
+        20.0,
+        Some(H / 4.0),
     )
 }
 

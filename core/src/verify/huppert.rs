@@ -34,6 +34,8 @@ pub struct HuppertRun {
     pub detail: String,
     /// Relative volume drift over the run.
     pub volume_drift: f64,
+    /// Where the run ended, t/t0 (it starts at 1).
+    pub end: f64,
     /// Cost.
     pub figures: super::common::RunFigures,
 }
@@ -107,6 +109,18 @@ pub fn huppert_disk_simulation(
     stretch: f64,
     remesh: Option<crate::mesh::RemeshSettings>,
 ) -> (crate::step::Simulation, f64) {
+    huppert_disk_simulation_slip(r0, layers, stretch, remesh, None)
+}
+
+/// [`huppert_disk_simulation`] on a canvas of Navier slip length `slip` (m;
+/// [`Solid::with_navier_slip`]) instead of a no-slip one when `slip` is given.
+pub fn huppert_disk_simulation_slip(
+    r0: f64,
+    layers: usize,
+    stretch: f64,
+    remesh: Option<crate::mesh::RemeshSettings>,
+    slip: Option<f64>,
+) -> (crate::step::Simulation, f64) {
     let mut c = common::complex(Domain::OPEN);
     let dz = H0 / layers as f64;
     let dx = stretch * dz;
@@ -124,7 +138,11 @@ pub fn huppert_disk_simulation(
         RIM_CLAMP * H0,
         attr(RHO, crate::scene::spec::LATTICE_H * dx),
     );
-    puddle_simulation(c, PUSHED_MARGIN * dz, vec![canvas()], 8.0, None, remesh, r0)
+    let floor = match slip {
+        Some(l) => canvas().with_navier_slip(l),
+        None => canvas(),
+    };
+    puddle_simulation(c, PUSHED_MARGIN * dz, vec![floor], 8.0, None, remesh, r0)
 }
 
 /// The quarter x, y ≥ 0 of the Huppert puddle on a lattice of cubes (`layers` at the
@@ -266,11 +284,25 @@ pub fn run_huppert_of(
 /// the whole puddle's volume over the simulated part's (4 for a quarter); with
 /// `stop_on_quality` the run ends when a tet has lost 80 % of its volume (fixed topology).
 fn run_puddle(
+    sim: crate::step::Simulation,
+    t0: f64,
+    t_factor: f64,
+    symmetry: f64,
+    stop_on_quality: bool,
+) -> Result<HuppertRun, String> {
+    run_puddle_growing(sim, t0, t_factor, symmetry, stop_on_quality, None)
+}
+
+/// [`run_puddle`]; with `grow_stretch = Some(s0)` the meshing metric's vertical stretch
+/// follows the film's thinning, s0 (t/t0)^(1/4) (the centre height goes as t^(−1/4)), so
+/// the remesher keeps the number of layers instead of letting them thin with the puddle.
+fn run_puddle_growing(
     mut sim: crate::step::Simulation,
     t0: f64,
     t_factor: f64,
     symmetry: f64,
     stop_on_quality: bool,
+    grow_stretch: Option<f64>,
 ) -> Result<HuppertRun, String> {
     let nu = MU / RHO;
     let v0 = sim.volume().map_err(|e| e.to_string())?;
@@ -295,6 +327,9 @@ fn run_puddle(
             t_end - sim.time
         };
         first = false;
+        if let (Some(s0), Some(r)) = (grow_stretch, sim.settings.remesh.as_mut()) {
+            r.metric.z = s0 * (sim.time / t0).powf(0.25);
+        }
         sim.step(limit).map_err(|e| e.to_string())?;
         let p = &sim.complex.particles;
         let hc = p.x.iter().map(|x| x.z).fold(0.0, f64::max);
@@ -360,8 +395,133 @@ fn run_puddle(
         prefactor,
         detail,
         volume_drift: (v1 - v0).abs() / v0,
+        end: ts[samples - 1] / t0,
         figures,
     })
+}
+
+/// Layers of the `huppert-remeshed` puddle at its centre.
+pub const REMESHED_LAYERS: usize = 12;
+/// How many times wider than its layers the `huppert-remeshed` puddle's columns are at t0
+/// (its meshing metric's vertical stretch, grown as (t/t0)^(1/4) through the run).
+pub const REMESHED_STRETCH: f64 = 32.0;
+/// The `huppert-remeshed` canvas's Navier slip length (m), 0.5–0.8 % of the centre height.
+/// On a no-slip canvas the contact line cannot move at all: the front rolls over it into an
+/// overhang whose nose does not come down at this resolution, and the remeshed rim breaks
+/// into sheets by 2 t0. With this slip the bottom particles slide and the contact line
+/// follows the front. Its own effect on the spreading law, from the axisymmetric
+/// lubrication equation h_t = (ρg/3μ) r⁻¹ ∂_r[r (h³ + 3ℓh²) ∂_r h] started on the same
+/// similarity profile: exponent +0.0014, prefactor +0.2 % over 2.2–5 t0.
+pub const REMESHED_SLIP: f64 = 1e-5;
+/// How far the `huppert-remeshed` run goes (t/t0; it starts at 1).
+pub const REMESHED_END: f64 = 5.0;
+
+/// The remesher settings of `huppert-remeshed`: no altitude flattening (`c_flat` 0; the
+/// whole puddle is a thin layer, and its rim tets are meant to stay tets), tets flattened
+/// only below 0.3° (in the meshing space), and flat tets within the volume collapsed rather
+/// than left as sheets ([`crate::mesh::RemeshSettings::collapse_embedded_slivers`]).
+pub fn remeshed_settings() -> crate::mesh::RemeshSettings {
+    crate::mesh::RemeshSettings {
+        c_flat: 0.0,
+        min_dihedral_deg: 0.3,
+        collapse_embedded_slivers: true,
+        ..Default::default()
+    }
+}
+
+/// The `huppert-remeshed` run: the whole puddle of radius R0 on `layers` layers, columns
+/// [`REMESHED_STRETCH`] times wider, on a canvas of slip length `slip`, remeshed with
+/// [`remeshed_settings`] and the growing stretch, to `t_factor` t0.
+pub fn run_huppert_remeshed_disk(
+    layers: usize,
+    t_factor: f64,
+    slip: Option<f64>,
+) -> Result<HuppertRun, String> {
+    let (sim, t0) = huppert_disk_simulation_slip(
+        R0,
+        layers,
+        REMESHED_STRETCH,
+        Some(remeshed_settings()),
+        slip,
+    );
+    run_puddle_growing(sim, t0, t_factor, 1.0, false, Some(REMESHED_STRETCH))
+}
+
+/// How far (t/t0) the same puddle runs on its fixed topology before a tet has lost 80 % of
+/// its volume (or a step fails), and in words why it stopped.
+pub fn fixed_topology_end(layers: usize, slip: Option<f64>) -> (f64, String) {
+    let (mut sim, t0) = huppert_disk_simulation_slip(R0, layers, REMESHED_STRETCH, None, slip);
+    let vol_init: Vec<f64> = (0..sim.complex.tets.len())
+        .map(|t| sim.complex.tet_signed_volume(t))
+        .collect();
+    let mut first = true;
+    while sim.time < 8.0 * t0 {
+        let limit = if first {
+            t0 / 50.0
+        } else {
+            8.0 * t0 - sim.time
+        };
+        first = false;
+        if let Err(e) = sim.step(limit) {
+            return (sim.time / t0, format!("a step failed: {e}"));
+        }
+        let worst = (0..sim.complex.tets.len())
+            .map(|t| sim.complex.tet_signed_volume(t) / vol_init[t])
+            .fold(f64::INFINITY, f64::min);
+        if worst < 0.2 {
+            return (
+                sim.time / t0,
+                format!("a tet kept {worst:.2} of its volume"),
+            );
+        }
+    }
+    (sim.time / t0, "it reached 8 t0".into())
+}
+
+/// `huppert-remeshed`: the Huppert puddle with adaptive remeshing, run four times longer
+/// (from t0) than its fixed topology allows, fitted like `huppert` over the later half of
+/// the run in log time.
+pub fn huppert_remeshed(_quick: bool) -> Vec<CaseResult> {
+    // The baseline is the Huppert problem as posed, on a no-slip canvas: the same puddle on
+    // its fixed topology. (With the slip it runs on, but its spreading exponent climbs to
+    // 0.136 over 2.2–5 t0 as its coarse rim slides away; see the README.)
+    let (fixed_end, why) = fixed_topology_end(REMESHED_LAYERS, None);
+    let slip = Some(REMESHED_SLIP);
+    match run_huppert_remeshed_disk(REMESHED_LAYERS, REMESHED_END, slip) {
+        Ok(run) => {
+            let ratio = (run.end - 1.0) / (fixed_end - 1.0);
+            vec![
+                CaseResult::new(
+                    "huppert-remeshed/duration",
+                    4.0 / ratio,
+                    1.0,
+                    format!(
+                        "ran to {:.2} t0; on its fixed topology (no-slip canvas) the puddle stopped at {fixed_end:.2} t0 ({why}): {ratio:.1} times as long (at least 4)",
+                        run.end
+                    ),
+                ),
+                CaseResult::new(
+                    "huppert-remeshed/volume",
+                    run.volume_drift,
+                    1e-3,
+                    format!("volume drift {:.3e} over the run", run.volume_drift),
+                ),
+                CaseResult::new(
+                    "huppert-remeshed/exponent",
+                    (run.exponent - 0.125).abs(),
+                    0.01,
+                    run.detail.clone(),
+                ),
+                CaseResult::new(
+                    "huppert-remeshed/prefactor",
+                    (run.prefactor / PREFACTOR - 1.0).abs(),
+                    0.05,
+                    format!("prefactor {:.4} vs {PREFACTOR}", run.prefactor),
+                ),
+            ]
+        }
+        Err(m) => vec![CaseResult::failed("huppert-remeshed", 0.01, m)],
+    }
 }
 
 /// `huppert`.

@@ -99,12 +99,20 @@ pub const CASES: &[Case] = &[
         run: film::film_bingham,
     },
     Case {
+        name: "film-slip",
+        run: film::film_slip,
+    },
+    Case {
         name: "rest",
         run: rest::rest,
     },
     Case {
         name: "huppert",
         run: huppert::huppert,
+    },
+    Case {
+        name: "huppert-remeshed",
+        run: huppert::huppert_remeshed,
     },
     Case {
         name: "conservation",
