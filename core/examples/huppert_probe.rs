@@ -47,8 +47,10 @@ fn main() {
         let clock = std::time::Instant::now();
         let disk: Option<f64> = getf("DISK");
         if std::env::var("FIXED_END").is_ok() {
-            let (end, why) = furrow_core::verify::huppert::fixed_topology_end(layers, getf("SLIP"));
-            println!("fixed topology: {end:.3} t0 ({why})");
+            match furrow_core::verify::huppert::fixed_topology_run(layers, getf("SLIP")) {
+                Ok(r) => println!("fixed topology: {:.3} t0; {}", r.end, r.detail),
+                Err(e) => println!("fixed topology: error: {e}"),
+            }
             return;
         }
         let run = if std::env::var("CASE").is_ok() {

@@ -126,18 +126,21 @@ fn walls(sim: &Simulation, wd: &[f64], rho_dof: &[f64], dt: f64) -> Walls {
     let dofs = &sim.topology.dofs;
     let margin = sim.settings.contact.margin;
     let x = &sim.complex.particles.x;
-    let touching = |i: u32, solid: &crate::contact::Solid| {
-        matches!(sim.contact[i as usize], ContactState::Sliding { .. })
-            && solid.signed_distance(x[i as usize], sim.time).0 < margin
-    };
+    // Per slip solid, each particle's share of the wetted wall (one distance query per
+    // particle, not per tet corner).
     let wetted: Vec<Option<Vec<f64>>> = sim
         .solids
         .iter()
         .map(|solid| {
-            solid
-                .slip_length
-                .filter(|_| solid.viscous_wall)
-                .map(|_| wetted_area(sim, |i| touching(i, solid)))
+            solid.slip_length.filter(|_| solid.viscous_wall).map(|_| {
+                let touching: Vec<bool> = (0..x.len())
+                    .map(|i| {
+                        matches!(sim.contact[i], ContactState::Sliding { .. })
+                            && solid.signed_distance(x[i], sim.time).0 < margin
+                    })
+                    .collect();
+                wetted_area(sim, &touching)
+            })
         })
         .collect();
     for d in 0..dofs.tet_len() {
@@ -172,8 +175,9 @@ fn walls(sim: &Simulation, wd: &[f64], rho_dof: &[f64], dt: f64) -> Walls {
 }
 
 /// Per particle, its share of the wetted wall: a third of the area of each free tet face
-/// (a face of one tet only) whose three vertices all satisfy `touching`.
-fn wetted_area(sim: &Simulation, touching: impl Fn(u32) -> bool) -> Vec<f64> {
+/// (a face of one tet only) whose three vertices are all `touching`.
+fn wetted_area(sim: &Simulation, touching_flags: &[bool]) -> Vec<f64> {
+    let touching = |v: u32| touching_flags[v as usize];
     let c = &sim.complex;
     let mut faces: std::collections::HashMap<[u32; 3], u32> = std::collections::HashMap::new();
     for tet in &c.tets {

@@ -447,35 +447,11 @@ pub fn run_huppert_remeshed_disk(
     run_puddle_growing(sim, t0, t_factor, 1.0, false, Some(REMESHED_STRETCH))
 }
 
-/// How far (t/t0) the same puddle runs on its fixed topology before a tet has lost 80 % of
-/// its volume (or a step fails), and in words why it stopped.
-pub fn fixed_topology_end(layers: usize, slip: Option<f64>) -> (f64, String) {
-    let (mut sim, t0) = huppert_disk_simulation_slip(R0, layers, REMESHED_STRETCH, None, slip);
-    let vol_init: Vec<f64> = (0..sim.complex.tets.len())
-        .map(|t| sim.complex.tet_signed_volume(t))
-        .collect();
-    let mut first = true;
-    while sim.time < 8.0 * t0 {
-        let limit = if first {
-            t0 / 50.0
-        } else {
-            8.0 * t0 - sim.time
-        };
-        first = false;
-        if let Err(e) = sim.step(limit) {
-            return (sim.time / t0, format!("a step failed: {e}"));
-        }
-        let worst = (0..sim.complex.tets.len())
-            .map(|t| sim.complex.tet_signed_volume(t) / vol_init[t])
-            .fold(f64::INFINITY, f64::min);
-        if worst < 0.2 {
-            return (
-                sim.time / t0,
-                format!("a tet kept {worst:.2} of its volume"),
-            );
-        }
-    }
-    (sim.time / t0, "it reached 8 t0".into())
+/// The same puddle on its fixed topology, run until a tet has lost 80 % of its volume
+/// (the `huppert` rule); its `end` is how far the fixed topology allows.
+pub fn fixed_topology_run(layers: usize, slip: Option<f64>) -> Result<HuppertRun, String> {
+    let (sim, t0) = huppert_disk_simulation_slip(R0, layers, REMESHED_STRETCH, None, slip);
+    run_puddle(sim, t0, 8.0, 1.0, true)
 }
 
 /// `huppert-remeshed`: the Huppert puddle with adaptive remeshing, run four times longer
@@ -485,10 +461,16 @@ pub fn huppert_remeshed(_quick: bool) -> Vec<CaseResult> {
     // The baseline is the Huppert problem as posed, on a no-slip canvas: the same puddle on
     // its fixed topology. (With the slip it runs on, but its spreading exponent climbs to
     // 0.136 over 2.2–5 t0 as its coarse rim slides away; see the README.)
-    let (fixed_end, why) = fixed_topology_end(REMESHED_LAYERS, None);
+    let fixed = fixed_topology_run(REMESHED_LAYERS, None);
     let slip = Some(REMESHED_SLIP);
-    match run_huppert_remeshed_disk(REMESHED_LAYERS, REMESHED_END, slip) {
-        Ok(run) => {
+    match fixed.and_then(|f| {
+        Ok((
+            f,
+            run_huppert_remeshed_disk(REMESHED_LAYERS, REMESHED_END, slip)?,
+        ))
+    }) {
+        Ok((fixed, run)) => {
+            let fixed_end = fixed.end;
             let ratio = (run.end - 1.0) / (fixed_end - 1.0);
             vec![
                 CaseResult::new(
@@ -496,7 +478,7 @@ pub fn huppert_remeshed(_quick: bool) -> Vec<CaseResult> {
                     4.0 / ratio,
                     1.0,
                     format!(
-                        "ran to {:.2} t0; on its fixed topology (no-slip canvas) the puddle stopped at {fixed_end:.2} t0 ({why}): {ratio:.1} times as long (at least 4)",
+                        "ran to {:.2} t0; on its fixed topology (no-slip canvas) the puddle stopped at {fixed_end:.2} t0, when a tet had lost 80 % of its volume: {ratio:.1} times as long (at least 4)",
                         run.end
                     ),
                 ),
