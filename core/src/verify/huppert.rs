@@ -148,7 +148,8 @@ pub fn huppert_disk_simulation_slip(
 /// The quarter x, y ≥ 0 of the Huppert puddle on a lattice of cubes (`layers` at the
 /// centre, so the cells are H0/layers on a side and the mesh is isotropic where the
 /// remesher's length scale asks for it), between frictionless symmetry planes x = 0 and
-/// y = 0: the `huppert-remeshed` scene. Δt is capped at t0/50.
+/// y = 0 (an earlier try at `huppert-remeshed`, which the remesher stops: it takes the
+/// planes for free surface). Δt is capped at t0/50.
 pub fn huppert_quarter_simulation(
     layers: usize,
     remesh: Option<crate::mesh::RemeshSettings>,
@@ -231,8 +232,8 @@ pub fn run_huppert(
     run_huppert_with(cells, layers, t_factor, cfl, None)
 }
 
-/// [`run_huppert`] with adaptive remeshing (`huppert-remeshed`): the run is not stopped by
-/// tet quality, since the remesher keeps it.
+/// [`run_huppert`] with adaptive remeshing: the run is not stopped by tet quality, since the
+/// remesher keeps it.
 pub fn run_huppert_with(
     cells: usize,
     layers: usize,
@@ -245,8 +246,7 @@ pub fn run_huppert_with(
     run_puddle(sim, t0, t_factor, 1.0, !remeshed)
 }
 
-/// The `huppert-remeshed` run: the isotropic quarter puddle of
-/// [`huppert_quarter_simulation`] with `layers` layers, remeshed, to `t_factor` t0.
+/// The isotropic quarter puddle of [`huppert_quarter_simulation`] with `layers` layers, remeshed, to `t_factor` t0.
 pub fn run_huppert_remeshed(
     layers: usize,
     t_factor: f64,
@@ -461,16 +461,13 @@ pub fn huppert_remeshed(_quick: bool) -> Vec<CaseResult> {
     // The baseline is the Huppert problem as posed, on a no-slip canvas: the same puddle on
     // its fixed topology. (With the slip it runs on, but its spreading exponent climbs to
     // 0.136 over 2.2–5 t0 as its coarse rim slides away; see the README.)
-    let fixed = fixed_topology_run(REMESHED_LAYERS, None);
-    let slip = Some(REMESHED_SLIP);
-    match fixed.and_then(|f| {
-        Ok((
-            f,
-            run_huppert_remeshed_disk(REMESHED_LAYERS, REMESHED_END, slip)?,
-        ))
-    }) {
-        Ok((fixed, run)) => {
-            let fixed_end = fixed.end;
+    let runs = || -> Result<(f64, HuppertRun), String> {
+        let fixed = fixed_topology_run(REMESHED_LAYERS, None)?;
+        let run = run_huppert_remeshed_disk(REMESHED_LAYERS, REMESHED_END, Some(REMESHED_SLIP))?;
+        Ok((fixed.end, run))
+    };
+    match runs() {
+        Ok((fixed_end, run)) => {
             let ratio = (run.end - 1.0) / (fixed_end - 1.0);
             vec![
                 CaseResult::new(

@@ -1,6 +1,6 @@
 //! Hydrostatic balance against walls: a tank of viscous fluid on a no-slip floor between
 //! frictionless walls, at the Huppert puddle's height, viscosity and time step (the
-//! `huppert-remeshed` quarter puddle's symmetry planes are such walls). At rest the only
+//! Huppert quarter puddle's symmetry planes are such walls). At rest the only
 //! right answer is v = 0; g Δt = 5.6 m/s, so any speed left is a balance error.
 //!
 //! Broke before: the viscosity solve saw a sliding contact as a free surface (the fluid by
@@ -74,7 +74,7 @@ fn a_tank_with_frictionless_walls_stays_at_rest() {
 
 #[test]
 fn a_plain_kuhn_lattice_by_a_wall_is_out_of_balance() {
-    // The reason huppert-remeshed's quarter puddle is built on the mirrored lattice: the
+    // The reason the Huppert quarter puddle is built on the mirrored lattice: the
     // same tank on the plain Kuhn lattice keeps 4e-5 m/s of spurious flow.
     let speed = tank_speed(build::add_tet_block, 1);
     assert!(speed > 1e-5, "the Kuhn tank moves at only {speed:.3e} m/s");
