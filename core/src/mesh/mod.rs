@@ -42,6 +42,7 @@ pub mod invariants;
 pub mod length_scale;
 pub mod quality;
 pub mod remove_sliver;
+pub mod restore_volume;
 pub mod snap_vertices;
 pub mod spatial_hash;
 pub mod split_edge;

@@ -7,12 +7,29 @@
 //! mass-weighted position, or at one of the two positions if the mean would invert or spoil a
 //! tet. A snap that would duplicate a tet is refused; duplicate or no-longer-maximal triangles
 //! and segments it creates are removed by the cleanup that follows.
+//!
+//! A snap changes the measured volume Σ W_n: closing a gap between two surfaces moves each
+//! vertex out of its own volume (the pour's landing stream gained about one particle's
+//! volume per snap, 1 % of the whole in a step of 20 snaps), and an absorbed droplet's
+//! m/ρ is no longer counted once its mass sits in a surface vertex. That change is given
+//! back by moving the merged vertex and its neighbours along the gradient of the measured
+//! volume ([`super::restore_volume`]) — the surface around the merge moves in or out by a
+//! fraction of h — before the group's masses are rebalanced. Where that move would spoil a
+//! tet the snap keeps its change, and the projection's volume correction removes it over
+//! the following steps.
 
 use glam::DVec3;
 
 use super::editor::MeshEditor;
 use super::quality::tet_quality;
+use super::restore_volume::restore_measured_volume;
 use super::spatial_hash::close_pairs;
+
+/// Smallest fraction of its quality a tet may keep when the surface moves to give back the
+/// volume a snap made or lost.
+const QUALITY_KEPT: f64 = 0.5;
+/// A snap's volume change below this fraction of the merged particle's W_n is left alone.
+const VOLUME_TOLERANCE: f64 = 1e-12;
 
 /// Snaps every close non-adjacent boundary pair (greedily, closest first; a particle snaps
 /// at most once per pass). Returns the number of snaps.
@@ -119,9 +136,34 @@ pub fn try_snap(ed: &mut MeshEditor, i: u32, j: u32, min_quality: f64) -> bool {
         if w > 0.0 { m / w } else { 0.0 }
     };
     densities.push((i, pair));
+    let before = volume_error(ed, &group, &[i, j]);
     ed.replace_vertex(j, i);
     ed.absorb(i, j, x);
     ed.tidy_around(i);
+    // The volume the merge made or lost, given back by moving the surface around it
+    // before the masses are rebalanced (so the group's densities come back as they were).
+    let mut movers: Vec<u32> = std::iter::once(i)
+        .chain(group.iter().copied())
+        .filter(|&v| !ed.is_dead(v) && !ed.tets_of(v).is_empty())
+        .collect();
+    movers.dedup();
+    ed.settle_thickness(&movers);
+    let change = before - volume_error(ed, &group, &[i]);
+    if change.abs() > VOLUME_TOLERANCE * (ed.control_volume(i) + f64::MIN_POSITIVE) {
+        restore_measured_volume(ed, &movers, change, None, QUALITY_KEPT);
+    }
     ed.rebalance(&densities);
     true
+}
+
+/// Σ (W_n − m/ρ) over the live particles of `group` and `extra` (each counted once).
+fn volume_error(ed: &MeshEditor, group: &[u32], extra: &[u32]) -> f64 {
+    let p = &ed.complex.particles;
+    extra
+        .iter()
+        .filter(|v| !group.contains(v))
+        .chain(group)
+        .filter(|&&v| !ed.is_dead(v))
+        .map(|&v| ed.control_volume(v) - p.mass[v as usize] / p.density[v as usize])
+        .sum()
 }

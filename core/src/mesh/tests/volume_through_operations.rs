@@ -337,3 +337,85 @@ fn a_cap_over_a_lone_vertex_is_not_a_surface_sliver() {
     assert!(!try_remove_surface_sliver(&mut ed, 0));
     assert_eq!(ed.tets_of(3).len(), 1, "the apex keeps its tet");
 }
+
+/// Two tets whose apexes (3 and 4) face each other across a gap of a tenth of their
+/// height, each with its base free; `droplet` replaces the upper tet by a point of that
+/// mass fraction of the lower tet at the upper apex's place.
+fn apexes_across_a_gap(droplet: Option<f64>) -> Complex {
+    let mut c = Complex::default();
+    let points = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.25, 0.25, 1.0],
+        [0.25, 0.25, 1.1],
+        [0.0, 0.0, 2.1],
+        [1.0, 0.0, 2.1],
+        [0.0, 1.0, 2.1],
+    ];
+    let n = if droplet.is_some() { 5 } else { 8 };
+    for &x in &points[..n] {
+        add(&mut c, x);
+    }
+    let tets: &[[u32; 4]] = if droplet.is_some() {
+        &[[0, 1, 2, 3]]
+    } else {
+        &[[0, 1, 2, 3], [4, 5, 6, 7]]
+    };
+    for &t in tets {
+        let mut t = t;
+        if tet_volume(t.map(|i| c.particles.x[i as usize])) < 0.0 {
+            t.swap(2, 3);
+        }
+        c.tets.push(t);
+    }
+    make_consistent(&mut c, &|_| 0.0, 0.0);
+    if let Some(f) = droplet {
+        let lower: f64 = (0..4).map(|i| c.particles.mass[i]).sum();
+        c.particles.mass[4] = f * lower;
+    }
+    c
+}
+
+/// Regression: a snap that closed a gap between two surfaces moved each vertex out of its
+/// own volume, and the pour's landing stream gained about one particle's volume per snap
+/// (1.1 % of the whole in a step of 20 snaps, still 6.7e-3 at a frame). The surface
+/// around the merge now moves in to give the volume back.
+#[test]
+fn a_gap_closing_snap_keeps_the_volume() {
+    use crate::mesh::snap_vertices::try_snap;
+    let c = apexes_across_a_gap(None);
+    let mass = c.particles.total_mass();
+    let mut snapped = false;
+    let mut after_c = None;
+    let (before, after) = volume_through(c, |ed| {
+        snapped = try_snap(ed, 3, 4, crate::mesh::RemeshSettings::default().min_quality);
+        after_c = Some(ed.snapshot());
+    });
+    assert!(snapped, "not snapped");
+    let c = after_c.expect("snapshot");
+    assert_eq!(c.tets.len(), 2);
+    assert!(
+        ((after - before) / before).abs() <= 1e-12,
+        "volume {before:e} -> {after:e} m³"
+    );
+    assert!((c.particles.total_mass() - mass).abs() <= 1e-15 * mass);
+}
+
+/// Regression: a droplet absorbed into a surface vertex stopped counting its m/ρ (its mass
+/// went to a vertex whose W_n is its tets), so every droplet rejoin lost its volume. The
+/// surface now moves out by it.
+#[test]
+fn an_absorbed_droplet_keeps_its_volume() {
+    use crate::mesh::snap_vertices::try_snap;
+    let c = apexes_across_a_gap(Some(0.05));
+    let mut snapped = false;
+    let (before, after) = volume_through(c, |ed| {
+        snapped = try_snap(ed, 3, 4, crate::mesh::RemeshSettings::default().min_quality);
+    });
+    assert!(snapped, "not snapped");
+    assert!(
+        ((after - before) / before).abs() <= 1e-12,
+        "volume {before:e} -> {after:e} m³"
+    );
+}
