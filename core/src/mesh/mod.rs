@@ -4,7 +4,8 @@
 //! codimension transitions (tet → triangles → segments → droplets, back up by snapping).
 //!
 //! One pass of [`remesh`] runs after advection each step, in this order: rupture of thin
-//! sheets and filaments; snap; split; collapse; quality (flips, then collapse of the worst
+//! sheets and filaments; snap (which gives back the volume a merge makes or loses,
+//! [`restore_volume`]); split; collapse; quality (flips, then collapse of the worst
 //! edge, then flattening of what is still flat, except that a flat tet lying on the
 //! volume's surface is removed and its volume given back to its neighbours
 //! ([`remove_sliver`]) rather than left as a flap of sheet); cap triangles to segments; cleanup

@@ -142,15 +142,23 @@ pub fn try_snap(ed: &mut MeshEditor, i: u32, j: u32, min_quality: f64) -> bool {
     ed.tidy_around(i);
     // The volume the merge made or lost, given back by moving the surface around it
     // before the masses are rebalanced (so the group's densities come back as they were).
-    let mut movers: Vec<u32> = std::iter::once(i)
+    let live: Vec<u32> = std::iter::once(i)
         .chain(group.iter().copied())
-        .filter(|&v| !ed.is_dead(v) && !ed.tets_of(v).is_empty())
+        .filter(|&v| !ed.is_dead(v))
         .collect();
-    movers.dedup();
-    ed.settle_thickness(&movers);
+    ed.settle_thickness(&live);
+    let movers: Vec<u32> = live
+        .iter()
+        .copied()
+        .filter(|&v| !ed.tets_of(v).is_empty())
+        .collect();
     let change = before - volume_error(ed, &group, &[i]);
-    if change.abs() > VOLUME_TOLERANCE * (ed.control_volume(i) + f64::MIN_POSITIVE) {
-        restore_measured_volume(ed, &movers, change, None, QUALITY_KEPT);
+    if change.abs() > VOLUME_TOLERANCE * (ed.control_volume(i) + f64::MIN_POSITIVE)
+        && restore_measured_volume(ed, &movers, change, None, QUALITY_KEPT)
+    {
+        // The move changed the sheets' areas too: their thickness follows before the
+        // rebalance reads their W_n.
+        ed.settle_thickness(&live);
     }
     ed.rebalance(&densities);
     true

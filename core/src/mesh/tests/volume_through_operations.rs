@@ -419,3 +419,28 @@ fn an_absorbed_droplet_keeps_its_volume() {
         "volume {before:e} -> {after:e} m³"
     );
 }
+
+/// Regression: the volume-restoring move shifts the vertex a sheet hangs from, which
+/// changes the sheet's area; the rebalance then read the sheet particles' W_n at their
+/// thickness from before the move, found them short of their density and moved tet mass
+/// into them (1.7e-8 of the volume made here). The snap now settles the thickness of the
+/// whole group after the merge and again after the move. The gap of
+/// [`a_gap_closing_snap_keeps_the_volume`] with a sheet hanging from the upper apex.
+#[test]
+fn a_snap_beside_a_sheet_keeps_the_volume() {
+    use crate::mesh::snap_vertices::try_snap;
+    let mut c = apexes_across_a_gap(None);
+    let a = add(&mut c, [1.5, 0.25, 1.1]);
+    let b = add(&mut c, [1.5, 1.25, 1.1]);
+    c.tris.push([4, a, b]);
+    make_consistent(&mut c, &|i| if i == a || i == b { 3e-4 } else { 0.0 }, 0.0);
+    let mut snapped = false;
+    let (before, after) = volume_through(c, |ed| {
+        snapped = try_snap(ed, 3, 4, crate::mesh::RemeshSettings::default().min_quality);
+    });
+    assert!(snapped, "not snapped");
+    assert!(
+        ((after - before) / before).abs() <= 1e-12,
+        "volume {before:e} -> {after:e} m³"
+    );
+}
