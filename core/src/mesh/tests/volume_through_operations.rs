@@ -377,6 +377,20 @@ fn apexes_across_a_gap(droplet: Option<f64>) -> Complex {
     c
 }
 
+/// Snaps particle 4 into 3 and checks the measured volume is what it was, to 1e-12.
+fn assert_snap_keeps_the_volume(c: Complex) {
+    use crate::mesh::snap_vertices::try_snap;
+    let mut snapped = false;
+    let (before, after) = volume_through(c, |ed| {
+        snapped = try_snap(ed, 3, 4, crate::mesh::RemeshSettings::default().min_quality);
+    });
+    assert!(snapped, "not snapped");
+    assert!(
+        ((after - before) / before).abs() <= 1e-12,
+        "volume {before:e} -> {after:e} m³"
+    );
+}
+
 /// Regression: a snap that closed a gap between two surfaces moved each vertex out of its
 /// own volume, and the pour's landing stream gained about one particle's volume per snap
 /// (1.1 % of the whole in a step of 20 snaps, still 6.7e-3 at a frame). The surface
@@ -407,17 +421,8 @@ fn a_gap_closing_snap_keeps_the_volume() {
 /// surface now moves out by it.
 #[test]
 fn an_absorbed_droplet_keeps_its_volume() {
-    use crate::mesh::snap_vertices::try_snap;
     let c = apexes_across_a_gap(Some(0.05));
-    let mut snapped = false;
-    let (before, after) = volume_through(c, |ed| {
-        snapped = try_snap(ed, 3, 4, crate::mesh::RemeshSettings::default().min_quality);
-    });
-    assert!(snapped, "not snapped");
-    assert!(
-        ((after - before) / before).abs() <= 1e-12,
-        "volume {before:e} -> {after:e} m³"
-    );
+    assert_snap_keeps_the_volume(c);
 }
 
 /// Regression: the volume-restoring move shifts the vertex a sheet hangs from, which
@@ -428,19 +433,10 @@ fn an_absorbed_droplet_keeps_its_volume() {
 /// [`a_gap_closing_snap_keeps_the_volume`] with a sheet hanging from the upper apex.
 #[test]
 fn a_snap_beside_a_sheet_keeps_the_volume() {
-    use crate::mesh::snap_vertices::try_snap;
     let mut c = apexes_across_a_gap(None);
     let a = add(&mut c, [1.5, 0.25, 1.1]);
     let b = add(&mut c, [1.5, 1.25, 1.1]);
     c.tris.push([4, a, b]);
     make_consistent(&mut c, &|i| if i == a || i == b { 3e-4 } else { 0.0 }, 0.0);
-    let mut snapped = false;
-    let (before, after) = volume_through(c, |ed| {
-        snapped = try_snap(ed, 3, 4, crate::mesh::RemeshSettings::default().min_quality);
-    });
-    assert!(snapped, "not snapped");
-    assert!(
-        ((after - before) / before).abs() <= 1e-12,
-        "volume {before:e} -> {after:e} m³"
-    );
+    assert_snap_keeps_the_volume(c);
 }
