@@ -142,7 +142,7 @@ pub fn restore_measured_volume(
 
 /// ∂V/∂x_j of the signed volume of tet `q` (positions): (1/6) (x_c − x_a) × (x_b − x_a)
 /// for the even permutation (j, a, b, c) of (0, 1, 2, 3).
-pub fn volume_gradient(q: [DVec3; 4], j: usize) -> DVec3 {
+fn volume_gradient(q: [DVec3; 4], j: usize) -> DVec3 {
     const EVEN: [[usize; 4]; 4] = [[0, 1, 2, 3], [1, 0, 3, 2], [2, 3, 0, 1], [3, 2, 1, 0]];
     let [_, a, b, c] = EVEN[j];
     (q[c] - q[a]).cross(q[b] - q[a]) / 6.0
