@@ -62,7 +62,35 @@ fn main() {
     // kind -> (signed geometric change, signed codim-excess change).
     let mut book2: BTreeMap<&'static str, (f64, f64)> = BTreeMap::new();
     let mut t = 0.0;
+    let mut split = (0.0, 0.0);
+    let mut split_ops = furrow_core::mesh::RemeshReport::default();
     for step in 0..steps {
+        if std::env::var("SPLIT").is_ok() {
+            // Per step: the advection's and the remesh's volume change, summed.
+            let v_a = measured_volume(&mut c.clone(), 0.0).unwrap();
+            for x in c.particles.x.iter_mut() {
+                *x = field.advect(*x, t, dt);
+            }
+            t += dt;
+            let v_b = measured_volume(&mut c.clone(), 0.0).unwrap();
+            let (next, _, rep) = furrow_core::mesh::remesh(c, &settings);
+            c = next;
+            let v_c = measured_volume(&mut c.clone(), 0.0).unwrap();
+            split.0 += (v_b - v_a) / v0;
+            split.1 += (v_c - v_b) / v0;
+            split_ops += rep;
+            if every > 0 && (step + 1) % every == 0 {
+                println!(
+                    "step {}: drift {:+.3e} advect {:+.3e} remesh {:+.3e} ops {:?}",
+                    step + 1,
+                    (v_c - v0) / v0,
+                    split.0,
+                    split.1,
+                    split_ops
+                );
+            }
+            continue;
+        }
         if std::env::var("FAST").is_ok() {
             // Only the drift every `every` steps (no per-operation book).
             for x in c.particles.x.iter_mut() {

@@ -4,7 +4,9 @@
 //! - `b`'s own when only `a` is on the boundary of nothing (an interior vertex moving onto a
 //!   neighbour changes no volume);
 //! - on two boundary vertices of tets, the point of the edge that keeps the total tet volume
-//!   (the volume is linear in the merged vertex's position), clamped to the edge;
+//!   (the volume is affine in the merged vertex's position); where that point lies beyond
+//!   an end, the clamped end moved along the volume gradient onto the volume-keeping plane
+//!   (with [`CollapseLimits::off_edge`]; else the clamped end, which changes the volume);
 //! - otherwise the mass-weighted mean.
 //!
 //! A collapse is refused when it would invert a tet, make the worst affected tet worse than
@@ -35,6 +37,9 @@ pub struct CollapseLimits {
     /// Whether the image of a removed tet whose three vertices all keep tets is dropped
     /// instead of kept as a triangle ([`super::RemeshSettings::collapse_embedded_slivers`]).
     pub drop_flaps: bool,
+    /// Whether a boundary collapse whose volume-keeping point lies beyond an end of the
+    /// edge steps off the edge to keep the volume ([`super::RemeshSettings::collapse_off_edge`]).
+    pub off_edge: bool,
 }
 
 fn sorted<const K: usize>(mut v: [u32; K]) -> [u32; K] {
@@ -112,24 +117,33 @@ fn link_condition(ed: &MeshEditor, a: u32, b: u32) -> bool {
     true
 }
 
-/// The merged position (see the module documentation).
-fn merged_position(ed: &MeshEditor, a: u32, b: u32, a_bnd: bool, b_bnd: bool) -> DVec3 {
+/// The merged position (see the module documentation), and the clamped end of the edge
+/// where the position is off the edge.
+fn merged_position(
+    ed: &MeshEditor,
+    a: u32,
+    b: u32,
+    a_bnd: bool,
+    b_bnd: bool,
+) -> (DVec3, Option<DVec3>) {
+    let only = |p: DVec3| (p, None);
     let (xa, e) = (ed.x(a), ed.edge(a, b));
     let p = &ed.complex.particles;
     let (ma, mb) = (p.mass[a as usize], p.mass[b as usize]);
     let mass_weighted = xa + (mb / (ma + mb)) * e;
     if !a_bnd && b_bnd {
-        return ed.x(b);
+        return only(ed.x(b));
     }
     if a_bnd && !b_bnd {
-        return xa;
+        return only(xa);
     }
     if !(a_bnd && b_bnd) || ed.tets_of(a).is_empty() || ed.tets_of(b).is_empty() {
-        return mass_weighted;
+        return only(mass_weighted);
     }
-    // Σ volume of the surviving tets with the merged vertex at xa + s e is α + β s.
+    // Σ volume of the surviving tets with the merged vertex at xa + q (q relative to xa) is
+    // affine in q: V(q) = V(0) + g·q.
     let mut before = 0.0;
-    let (mut alpha, mut beta) = (0.0, 0.0);
+    let mut kept: Vec<[u32; 4]> = Vec::new();
     let mut seen: Vec<u32> = Vec::new();
     for &t in ed.tets_of(a).iter().chain(ed.tets_of(b)) {
         if seen.contains(&t) {
@@ -138,28 +152,49 @@ fn merged_position(ed: &MeshEditor, a: u32, b: u32, a_bnd: bool, b_bnd: bool) ->
         seen.push(t);
         let tt = ed.complex.tets[t as usize];
         before += ed.tet_volume(tt);
-        if tt.contains(&a) && tt.contains(&b) {
-            continue;
+        if !(tt.contains(&a) && tt.contains(&b)) {
+            kept.push(tt);
         }
-        let pos = |s: f64| -> [DVec3; 4] {
-            tt.map(|v| {
-                if v == a || v == b {
-                    xa + s * e
-                } else {
-                    xa + ed.edge(a, v)
-                }
+    }
+    let volume_at = |q: DVec3| -> f64 {
+        kept.iter()
+            .map(|tt| {
+                tet_volume(tt.map(|v| {
+                    if v == a || v == b {
+                        xa + q
+                    } else {
+                        xa + ed.edge(a, v)
+                    }
+                }))
             })
-        };
-        let v0 = tet_volume(pos(0.0));
-        let v1 = tet_volume(pos(1.0));
-        alpha += v0;
-        beta += v1 - v0;
-    }
+            .sum()
+    };
+    let v0 = volume_at(DVec3::ZERO);
+    let beta = volume_at(e) - v0;
     if beta.abs() <= 1e-14 * before.abs().max(f64::MIN_POSITIVE) {
-        return mass_weighted;
+        return only(mass_weighted);
     }
-    let s = ((before - alpha) / beta).clamp(0.0, 1.0);
-    xa + s * e
+    let s_free = (before - v0) / beta;
+    let s = s_free.clamp(0.0, 1.0);
+    let q = s * e;
+    if s == s_free {
+        return only(xa + q);
+    }
+    // The volume-keeping point fell off the edge: from the clamped end, step along the
+    // volume gradient g onto the plane V = before (exact, V being affine); the caller
+    // takes it where `CollapseLimits::off_edge` allows (else the clamped end).
+    let d = e.length();
+    let vq = volume_at(q);
+    let g = DVec3::new(
+        volume_at(q + DVec3::X * d) - vq,
+        volume_at(q + DVec3::Y * d) - vq,
+        volume_at(q + DVec3::Z * d) - vq,
+    ) / d;
+    let g2 = g.length_squared();
+    if !(g2 > 0.0) {
+        return only(xa + q);
+    }
+    (xa + q + ((before - vq) / g2) * g, Some(xa + q))
 }
 
 /// Tries to merge `a` into `b`; returns whether it happened.
@@ -168,7 +203,16 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
         return false;
     }
     let (a_bnd, b_bnd) = (ed.is_boundary_vertex(a), ed.is_boundary_vertex(b));
-    let p_new = merged_position(ed, a, b, a_bnd, b_bnd);
+    let p_new = match merged_position(ed, a, b, a_bnd, b_bnd) {
+        (off, Some(end)) => {
+            if lim.off_edge {
+                off
+            } else {
+                end
+            }
+        }
+        (p, None) => p,
+    };
     let xa = ed.x(a);
     // Positions relative to xa, with a and b at the merged point.
     let rel = |ed: &MeshEditor, v: u32| -> DVec3 {
@@ -223,9 +267,9 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
             return false;
         }
     }
-    // A boundary collapse whose volume-keeping point fell off the edge changes the volume;
-    // more than MAX_COLLAPSE_VOLUME_CHANGE of the stars' volume is refused (the mass there
-    // could not keep its density).
+    // A collapse whose merged point cannot keep the volume (an end without tets: the mass-
+    // weighted mean) changes it; more than MAX_COLLAPSE_VOLUME_CHANGE of the stars' volume
+    // is refused (the mass there could not keep its density).
     if (vol_after - vol_before).abs() > MAX_COLLAPSE_VOLUME_CHANGE * vol_before {
         return false;
     }

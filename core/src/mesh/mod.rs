@@ -103,6 +103,16 @@ pub struct RemeshSettings {
     /// before; on, its last frame took minutes instead of seconds, which is not yet
     /// understood.
     pub collapse_embedded_slivers: bool,
+    /// Let a boundary collapse whose volume-keeping point lies beyond an end of the edge
+    /// step off the edge, along the volume gradient, to keep the volume exactly (on by
+    /// default). Off, the survivor stays at the clamped end and the collapse may change
+    /// its stars' volume by up to [`collapse_edge::MAX_COLLAPSE_VOLUME_CHANGE`]; those
+    /// changes were the larger part of the 10,000-step soak's remeshing drift. A
+    /// simulation with solids turns it off ([`crate::step::Simulation`]'s remesh stage):
+    /// the step is along the surface normal, into or away from a solid the vertex may rest
+    /// on, and on the remeshed Huppert puddle the spreading stalled at 2.6 t0 with speeds
+    /// 100 times the flow's.
+    pub collapse_off_edge: bool,
 }
 
 impl Default for RemeshSettings {
@@ -121,6 +131,7 @@ impl Default for RemeshSettings {
             snap: true,
             metric: glam::DVec3::ONE,
             collapse_embedded_slivers: false,
+            collapse_off_edge: true,
         }
     }
 }
@@ -251,6 +262,7 @@ pub fn remesh_observed(
         c_split: s.c_split,
         min_quality: s.min_quality,
         drop_flaps: s.collapse_embedded_slivers,
+        off_edge: s.collapse_off_edge,
     };
     let thickness = |ed: &MeshEditor, vs: &[u32]| {
         vs.iter()
@@ -370,6 +382,7 @@ pub fn remesh_observed(
             },
             min_quality: 0.0,
             drop_flaps: s.collapse_embedded_slivers,
+            off_edge: s.collapse_off_edge,
         };
         let tried = if embedded_flat { 6 } else { 2 };
         for (_, a, b) in es.into_iter().take(tried) {

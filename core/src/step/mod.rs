@@ -454,7 +454,10 @@ impl Simulation {
         }
         self.viscosity.resize(n1, 0.0);
         self.shear_rate.resize(n1, 0.0);
-        if let Some(rs) = self.settings.remesh {
+        if let Some(mut rs) = self.settings.remesh {
+            // A collapse's off-edge step moves a vertex along the surface normal, into or
+            // off a solid it may rest on (see `RemeshSettings::collapse_off_edge`).
+            rs.collapse_off_edge &= self.solids.is_empty();
             if let Some(rules) = &self.settings.length_scale {
                 // The rules need the codimension of what the sources just added.
                 if changed {

@@ -440,3 +440,85 @@ fn a_snap_beside_a_sheet_keeps_the_volume() {
     make_consistent(&mut c, &|i| if i == a || i == b { 3e-4 } else { 0.0 }, 0.0);
     assert_snap_keeps_the_volume(c);
 }
+
+/// Σ signed tet volume (m³).
+fn tet_volume_sum(c: &Complex) -> f64 {
+    c.tets
+        .iter()
+        .map(|t| tet_volume(t.map(|i| c.particles.x[i as usize])))
+        .sum()
+}
+
+/// Regression: a collapse of two boundary vertices put the survivor at the point of the
+/// edge that keeps the tet volume, clamped to the edge; where that point lay beyond an end
+/// (the surface bent across the edge) the clamp made or lost up to 2 % of the two stars'
+/// volume, and the 10,000-step soak drifted by 2.6e-3. The survivor now steps off
+/// the clamped end along the volume gradient onto the volume-keeping plane. Every
+/// boundary-edge collapse of a soak ball advected 20 steps (its surface bent by the flow)
+/// keeps the tet volume to 1e-12, and the measured volume too where it leaves no free
+/// triangle (a kept flap is a sheet with a volume of its own).
+#[test]
+fn boundary_collapses_keep_the_volume() {
+    use crate::mesh::collapse_edge::{CollapseLimits, try_collapse_edge};
+    use crate::verify::remesh_soak::soak_start;
+    let (mut c, field, dt) = soak_start(8, 2015);
+    let mut t = 0.0;
+    for _ in 0..20 {
+        for x in c.particles.x.iter_mut() {
+            *x = field.advect(*x, t, dt);
+        }
+        t += dt;
+    }
+    let ed = MeshEditor::new(c.clone());
+    let mut edges: Vec<(u32, u32)> = Vec::new();
+    for tt in &c.tets {
+        for &a in tt {
+            for &b in tt {
+                if a != b && ed.is_boundary_vertex(a) && ed.is_boundary_vertex(b) {
+                    edges.push((a, b));
+                }
+            }
+        }
+    }
+    drop(ed);
+    edges.sort_unstable();
+    edges.dedup();
+    // Any length, any quality: only the volume is under test.
+    let lim = CollapseLimits {
+        c_split: f64::INFINITY,
+        min_quality: 0.0,
+        drop_flaps: false,
+        off_edge: true,
+    };
+    let v0 = tet_volume_sum(&c);
+    let (mut done, mut without_flaps) = (0, 0);
+    let (mut worst_tet, mut worst_measured) = (0.0f64, 0.0f64);
+    for &(a, b) in &edges {
+        let mut after_c = None;
+        let (before, after) = volume_through(c.clone(), |ed| {
+            if try_collapse_edge(ed, a, b, &lim) {
+                after_c = Some(ed.snapshot());
+            }
+        });
+        let Some(s) = after_c else { continue };
+        done += 1;
+        worst_tet = worst_tet.max(((tet_volume_sum(&s) - v0) / v0).abs());
+        if s.tris.is_empty() {
+            without_flaps += 1;
+            worst_measured = worst_measured.max(((after - before) / before).abs());
+        }
+    }
+    assert!(
+        done >= 1000 && without_flaps >= 1000,
+        "only {done} of {} collapses happened, {without_flaps} without a flap",
+        edges.len()
+    );
+    assert!(
+        worst_tet <= 1e-12,
+        "worst relative tet volume change {worst_tet:e} over {done} collapses"
+    );
+    assert!(
+        worst_measured <= 1e-12,
+        "worst relative measured volume change {worst_measured:e} over {without_flaps} collapses"
+    );
+}
