@@ -63,6 +63,7 @@ fn main() {
     let mut book2: BTreeMap<&'static str, (f64, f64)> = BTreeMap::new();
     let mut t = 0.0;
     let mut split = (0.0, 0.0);
+    let mut split_gx = (0.0, 0.0);
     let mut split_ops = furrow_core::mesh::RemeshReport::default();
     for step in 0..steps {
         if std::env::var("SPLIT").is_ok() {
@@ -73,19 +74,26 @@ fn main() {
             }
             t += dt;
             let v_b = measured_volume(&mut c.clone(), 0.0).unwrap();
+            let gx_b = editor_split(&MeshEditor::new(c.clone()));
             let (next, _, rep) = furrow_core::mesh::remesh(c, &settings);
             c = next;
             let v_c = measured_volume(&mut c.clone(), 0.0).unwrap();
+            let gx_c = editor_split(&MeshEditor::new(c.clone()));
             split.0 += (v_b - v_a) / v0;
             split.1 += (v_c - v_b) / v0;
+            // The remesh's change split into tet geometry and codimensional excess.
+            split_gx.0 += (gx_c.0 - gx_b.0) / v0;
+            split_gx.1 += (gx_c.1 - gx_b.1) / v0;
             split_ops += rep;
             if every > 0 && (step + 1) % every == 0 {
                 println!(
-                    "step {}: drift {:+.3e} advect {:+.3e} remesh {:+.3e} ops {:?}",
+                    "step {}: drift {:+.3e} advect {:+.3e} remesh {:+.3e} (tets {:+.3e} codim {:+.3e}) ops {:?}",
                     step + 1,
                     (v_c - v0) / v0,
                     split.0,
                     split.1,
+                    split_gx.0,
+                    split_gx.1,
                     split_ops
                 );
             }
