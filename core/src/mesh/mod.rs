@@ -109,9 +109,10 @@ pub struct RemeshSettings {
     /// its stars' volume by up to [`collapse_edge::MAX_COLLAPSE_VOLUME_CHANGE`]; those
     /// changes were the larger part of the 10,000-step soak's remeshing drift. A
     /// simulation with solids turns it off ([`crate::step::Simulation`]'s remesh stage):
-    /// the step is along the surface normal, into or away from a solid the vertex may rest
-    /// on, and on the remeshed Huppert puddle the spreading stalled at 2.6 t0 with speeds
-    /// 100 times the flow's.
+    /// the step is along the surface normal, into or away from a solid a vertex may rest
+    /// on; with it on, the remeshed Huppert puddle slowed from 1.9 t0 to steps of about
+    /// 1e-3 t0 (near-flat tets on its top surface held Δt through the inversion guard,
+    /// speeds reached 10 times the flow's), which is not yet fully understood.
     pub collapse_off_edge: bool,
 }
 
