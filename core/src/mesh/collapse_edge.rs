@@ -117,28 +117,27 @@ fn link_condition(ed: &MeshEditor, a: u32, b: u32) -> bool {
     true
 }
 
-/// The merged position (see the module documentation), and the clamped end of the edge
-/// where the position is off the edge.
+/// The merged position (see the module documentation); `off_edge` lets it leave the edge
+/// to keep the volume.
 fn merged_position(
     ed: &MeshEditor,
     a: u32,
     b: u32,
-    a_bnd: bool,
-    b_bnd: bool,
-) -> (DVec3, Option<DVec3>) {
-    let only = |p: DVec3| (p, None);
+    (a_bnd, b_bnd): (bool, bool),
+    off_edge: bool,
+) -> DVec3 {
     let (xa, e) = (ed.x(a), ed.edge(a, b));
     let p = &ed.complex.particles;
     let (ma, mb) = (p.mass[a as usize], p.mass[b as usize]);
     let mass_weighted = xa + (mb / (ma + mb)) * e;
     if !a_bnd && b_bnd {
-        return only(ed.x(b));
+        return ed.x(b);
     }
     if a_bnd && !b_bnd {
-        return only(xa);
+        return xa;
     }
     if !(a_bnd && b_bnd) || ed.tets_of(a).is_empty() || ed.tets_of(b).is_empty() {
-        return only(mass_weighted);
+        return mass_weighted;
     }
     // Σ volume of the surviving tets with the merged vertex at xa + q (q relative to xa) is
     // affine in q: V(q) = V(0) + g·q.
@@ -172,17 +171,16 @@ fn merged_position(
     let v0 = volume_at(DVec3::ZERO);
     let beta = volume_at(e) - v0;
     if beta.abs() <= 1e-14 * before.abs().max(f64::MIN_POSITIVE) {
-        return only(mass_weighted);
+        return mass_weighted;
     }
     let s_free = (before - v0) / beta;
     let s = s_free.clamp(0.0, 1.0);
     let q = s * e;
-    if s == s_free {
-        return only(xa + q);
+    if s == s_free || !off_edge {
+        return xa + q;
     }
     // The volume-keeping point fell off the edge: from the clamped end, step along the
-    // volume gradient g onto the plane V = before (exact, V being affine); the caller
-    // takes it where `CollapseLimits::off_edge` allows (else the clamped end).
+    // volume gradient g onto the plane V = before (exact, V being affine).
     let d = e.length();
     let vq = volume_at(q);
     let g = DVec3::new(
@@ -192,9 +190,9 @@ fn merged_position(
     ) / d;
     let g2 = g.length_squared();
     if !(g2 > 0.0) {
-        return only(xa + q);
+        return xa + q;
     }
-    (xa + q + ((before - vq) / g2) * g, Some(xa + q))
+    xa + q + ((before - vq) / g2) * g
 }
 
 /// Tries to merge `a` into `b`; returns whether it happened.
@@ -203,16 +201,7 @@ pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimi
         return false;
     }
     let (a_bnd, b_bnd) = (ed.is_boundary_vertex(a), ed.is_boundary_vertex(b));
-    let p_new = match merged_position(ed, a, b, a_bnd, b_bnd) {
-        (off, Some(end)) => {
-            if lim.off_edge {
-                off
-            } else {
-                end
-            }
-        }
-        (p, None) => p,
-    };
+    let p_new = merged_position(ed, a, b, (a_bnd, b_bnd), lim.off_edge);
     let xa = ed.x(a);
     // Positions relative to xa, with a and b at the merged point.
     let rel = |ed: &MeshEditor, v: u32| -> DVec3 {
