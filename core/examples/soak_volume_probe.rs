@@ -55,7 +55,11 @@ fn main() {
     let steps: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
     let every: usize = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(100);
     let (mut c, field, dt) = furrow_core::verify::remesh_soak::soak_start(cells, 2015);
-    let settings = RemeshSettings::default();
+    let settings = RemeshSettings {
+        // NOKEEP=1: operations keep their counting-rule change (as before they gave it back).
+        give_back_volume: std::env::var("NOKEEP").is_err(),
+        ..RemeshSettings::default()
+    };
     let v0 = measured_volume(&mut c, 0.0).unwrap();
     // kind -> (count, signed sum, abs sum) of relative volume changes.
     let mut book: BTreeMap<&'static str, (usize, f64, f64)> = BTreeMap::new();

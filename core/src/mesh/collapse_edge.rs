@@ -195,6 +195,17 @@ fn merged_position(
     xa + q + ((before - vq) / g2) * g
 }
 
+/// Whether collapsing edge (a, b) would leave a triangle image: a tet of the edge whose
+/// faces opposite a and opposite b are both on the boundary (the merged face then lies in
+/// no tet and becomes a free triangle, its vertices sheet vertices).
+pub fn may_leave_sheet(ed: &MeshEditor, a: u32, b: u32) -> bool {
+    ed.edge_tets(a, b).into_iter().any(|t| {
+        let tt = ed.complex.tets[t as usize];
+        let o: Vec<u32> = tt.iter().copied().filter(|&v| v != a && v != b).collect();
+        ed.face_tet_count(a, o[0], o[1]) == 1 && ed.face_tet_count(b, o[0], o[1]) == 1
+    })
+}
+
 /// Tries to merge `a` into `b`; returns whether it happened.
 pub fn try_collapse_edge(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimits) -> bool {
     if !link_condition(ed, a, b) {

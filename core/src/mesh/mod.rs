@@ -114,6 +114,20 @@ pub struct RemeshSettings {
     /// 1e-3 t0 (near-flat tets on its top surface held Δt through the inversion guard,
     /// speeds reached 10 times the flow's), which is not yet fully understood.
     pub collapse_off_edge: bool,
+    /// Give back the measured volume that an operation changes by changing particles'
+    /// counting rule — codimension transitions (flattening a tet, thinning or rupturing a
+    /// triangle), surface-sliver removals and collapses beside sheets and filaments — by
+    /// moving the surrounding tet vertices ([`restore_volume::keeping_measured_volume`];
+    /// on by default). Off, each keeps its change: a vertex that joins or leaves a sheet
+    /// switches between counting its tet share and max(m/ρ, share). A simulation with
+    /// solids turns it off, as it does `collapse_off_edge` ([`crate::step::Simulation`]'s
+    /// remesh stage): on, the flat-stroke golden replay (a brush on the canvas) ran 29,280
+    /// steps instead of 484 and its tail broke into 1,163 segments; with only the
+    /// transitions giving back (collapses not), 891 steps, 197 segments and the tail torn
+    /// off. Why is not yet understood (the simulation's projection corrects the volume
+    /// anyway). The quick pour, whose drift at its frames fell from 2.5e-3 to 7.7e-5 with
+    /// it, keeps the old figure.
+    pub give_back_volume: bool,
 }
 
 impl Default for RemeshSettings {
@@ -133,6 +147,7 @@ impl Default for RemeshSettings {
             metric: glam::DVec3::ONE,
             collapse_embedded_slivers: false,
             collapse_off_edge: true,
+            give_back_volume: true,
         }
     }
 }
@@ -278,7 +293,8 @@ pub fn remesh_observed(
         for f in 0..ed.complex.tris.len() as u32 {
             if ed.tri_alive(f) && thickness(&ed, &ed.complex.tris[f as usize]) < s.rupture_thickness
             {
-                transitions::rupture_triangle(&mut ed, f);
+                let ff = ed.complex.tris[f as usize];
+                kept(&mut ed, &ff, s, |ed| transitions::rupture_triangle(ed, f));
                 r.triangles_ruptured += 1;
                 after(&ed, "rupture triangle");
             }
@@ -294,7 +310,7 @@ pub fn remesh_observed(
             ed.remove_seg(sg);
             r.segments_ruptured += 1;
             after(&ed, "rupture segment");
-        } else if ed.edge(a, b).length() < s.c_drop * d && collapse_either(&mut ed, a, b, &lim) {
+        } else if ed.edge(a, b).length() < s.c_drop * d && collapse_kept(&mut ed, a, b, &lim, s) {
             r.droplets += 1;
             after(&ed, "droplet");
         }
@@ -330,7 +346,7 @@ pub fn remesh_observed(
         if len >= s.c_coll * ed.mean_h(&[a, b]) {
             continue;
         }
-        if collapse_either(&mut ed, a, b, &lim) {
+        if collapse_kept(&mut ed, a, b, &lim, s) {
             r.collapses += 1;
             after(&ed, "collapse");
         }
@@ -387,7 +403,7 @@ pub fn remesh_observed(
         };
         let tried = if embedded_flat { 6 } else { 2 };
         for (_, a, b) in es.into_iter().take(tried) {
-            if collapse_either(&mut ed, a, b, &lim_q) {
+            if collapse_kept(&mut ed, a, b, &lim_q, s) {
                 r.collapses += 1;
                 after(&ed, "quality collapse");
                 break;
@@ -417,11 +433,15 @@ pub fn remesh_observed(
         let flat = (quality::tet_quality(p) < 0.5
             && quality::tet_min_dihedral_deg(p) < s.min_dihedral_deg)
             || (quality::tet_min_altitude(p) < s.c_flat * ed.mean_h(&tt) && boundary_faces() >= 2);
-        if flat && remove_sliver::try_remove_surface_sliver(&mut ed, t) {
+        if flat
+            && kept(&mut ed, &tt, s, |ed| {
+                remove_sliver::try_remove_surface_sliver(ed, t)
+            })
+        {
             r.slivers_removed += 1;
             after(&ed, "remove surface sliver");
         } else if flat {
-            transitions::flatten_tet(&mut ed, t);
+            kept(&mut ed, &tt, s, |ed| transitions::flatten_tet(ed, t));
             r.tets_flattened += 1;
             after(&ed, "flatten tet");
         }
@@ -439,7 +459,7 @@ pub fn remesh_observed(
             .map(|k| (p[(k + 1) % 3] - p[k]).length())
             .fold(f64::INFINITY, f64::min);
         if quality::tri_min_altitude(p) < s.c_flat * hbar && shortest >= s.c_coll * hbar {
-            transitions::thin_triangle(&mut ed, f);
+            kept(&mut ed, &ff, s, |ed| transitions::thin_triangle(ed, f));
             r.triangles_thinned += 1;
             after(&ed, "thin triangle");
         }
@@ -451,6 +471,47 @@ pub fn remesh_observed(
     after(&ed, "cleanup");
     let (c, lineage) = ed.finish();
     (c, lineage, r)
+}
+
+/// Smallest fraction of its quality a tet may keep when the surface moves to give back an
+/// operation's volume change (as for snaps and surface slivers).
+const GIVE_BACK_QUALITY_KEPT: f64 = 0.5;
+
+/// Runs `op` at the elements of `around`, giving back the measured-volume change of its
+/// particles' counting rules where the settings ask for it.
+fn kept<R>(
+    ed: &mut MeshEditor,
+    around: &[u32],
+    s: &RemeshSettings,
+    op: impl FnOnce(&mut MeshEditor) -> R,
+) -> R {
+    if s.give_back_volume {
+        restore_volume::keeping_measured_volume(ed, around, GIVE_BACK_QUALITY_KEPT, op)
+    } else {
+        op(ed)
+    }
+}
+
+/// [`collapse_either`] through [`kept`] where a sheet or filament particle is at the edge
+/// or beside it, or where the collapse may leave a triangle image (whose vertices become
+/// sheet vertices). Elsewhere, among tets only, the collapse keeps the tet volume by its
+/// merged point, and that is the measured volume there; measuring every collapse made the
+/// soak's remeshing 80 % slower.
+fn collapse_kept(
+    ed: &mut MeshEditor,
+    a: u32,
+    b: u32,
+    lim: &CollapseLimits,
+    s: &RemeshSettings,
+) -> bool {
+    if s.give_back_volume
+        && (restore_volume::near_codimensional(ed, &[a, b])
+            || collapse_edge::may_leave_sheet(ed, a, b))
+    {
+        kept(ed, &[a, b], s, |ed| collapse_either(ed, a, b, lim))
+    } else {
+        collapse_either(ed, a, b, lim)
+    }
 }
 
 fn quality_of(ed: &MeshEditor, t: u32) -> f64 {

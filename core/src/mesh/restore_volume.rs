@@ -140,6 +140,136 @@ pub fn restore_measured_volume(
     true
 }
 
+/// Σ (W_n − m/ρ) over the live particles of `vs` (each listed once), with their thickness
+/// as last settled: the measured volume's excess over what the masses stand for.
+pub fn volume_excess(ed: &MeshEditor, vs: &[u32]) -> f64 {
+    let p = &ed.complex.particles;
+    vs.iter()
+        .filter(|&&v| !ed.is_dead(v))
+        .map(|&v| ed.control_volume(v) - p.mass[v as usize] / p.density[v as usize])
+        .sum()
+}
+
+/// Runs `op` (an operation at the elements of `around` that keeps the tet volume, or a
+/// codimension transition) and gives back the change it made to the measured volume Σ W_n
+/// of `around` and its neighbours, by moving those of them that keep a tet along ∂M/∂x
+/// ([`restore_measured_volume`]). Such an operation changes the measured volume because a
+/// particle's counting rule changes with its elements (BRIEF §9.2 step 4; Eq. 4 and the
+/// thickness update of §3.3): a tet vertex that becomes a sheet vertex counts
+/// max(m/ρ, tet share) instead of its tet share, a sheet vertex left with tets only loses
+/// its excess m/ρ − share, and a collapse that merges a sheet vertex with a tet vertex
+/// counts max(Σ m/ρ, Σ share) ≤ the sum of the two maxima. In the 10,000-step soak every
+/// thinned triangle lost volume this way. Where no particle of the group is codimensional
+/// before or after, no rule changed and nothing moves. The give-back is repeated (up to
+/// [`GIVE_BACK_ROUNDS`]) while a particle switching its rule leaves a residual. Where a
+/// move would invert a tet or leave one under `quality_kept` of its quality, nothing more
+/// moves and the change stays (the projection's volume correction removes it in a
+/// simulation). Returns `op`'s result.
+///
+/// ```
+/// use furrow_core::complex::Complex;
+/// use furrow_core::mesh::editor::MeshEditor;
+/// use furrow_core::mesh::restore_volume::keeping_measured_volume;
+/// use glam::DVec3;
+///
+/// // A flat tet on a tet's face; its apex carries more mass than its tet share, so as a
+/// // sheet vertex it counts m/ρ, and the face's vertices lose their quarters of the flat tet.
+/// let mut c = Complex::default();
+/// let xs = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.34, 0.34, 0.34]];
+/// for (k, x) in xs.into_iter().enumerate() {
+///     let m = if k == 4 { 0.002 } else { 0.01 };
+///     c.particles.push(DVec3::from_array(x), DVec3::ZERO, m, 1.0, 0.0, 0.0, 1.0, 0);
+/// }
+/// c.tets.push([0, 1, 2, 3]);
+/// c.tets.push([1, 2, 3, 4]);
+/// let mut ed = MeshEditor::new(c);
+/// let all = [0, 1, 2, 3, 4];
+/// let before: f64 = all.iter().map(|&v| ed.control_volume(v)).sum();
+/// keeping_measured_volume(&mut ed, &[1, 2, 3, 4], 0.5, |ed| {
+///     let t = ed.tets_of(4)[0];
+///     furrow_core::mesh::transitions::flatten_tet(ed, t)
+/// });
+/// let after: f64 = all.iter().map(|&v| ed.control_volume(v)).sum();
+/// assert!((after - before).abs() < 1e-9 * before);
+/// ```
+pub fn keeping_measured_volume<R>(
+    ed: &mut MeshEditor,
+    around: &[u32],
+    quality_kept: f64,
+    op: impl FnOnce(&mut MeshEditor) -> R,
+) -> R {
+    let mut group: Vec<u32> = around
+        .iter()
+        .flat_map(|&v| ed.neighbours(v).into_iter().chain([v]))
+        .collect();
+    group.sort_unstable();
+    group.dedup();
+    let codimensional = |ed: &MeshEditor, v: u32| {
+        !ed.is_dead(v) && (!ed.tris_of(v).is_empty() || !ed.segs_of(v).is_empty())
+    };
+    let codim_before = group.iter().any(|&v| codimensional(ed, v));
+    // Measured over the movers' whole stars: moving a vertex changes the shares of its
+    // tets' other vertices, one ring further out (after any of these operations every
+    // star lies within the ring it had before).
+    let mut measured: Vec<u32> = group
+        .iter()
+        .flat_map(|&v| ed.neighbours(v))
+        .chain(group.iter().copied())
+        .collect();
+    measured.sort_unstable();
+    measured.dedup();
+    ed.settle_thickness(&measured);
+    let before = volume_excess(ed, &measured);
+    let out = op(ed);
+    if !codim_before && !group.iter().any(|&v| codimensional(ed, v)) {
+        // Every W_n was and is a tet share, which the operation keeps or changes by its
+        // own rule.
+        return out;
+    }
+    let movers: Vec<u32> = group
+        .iter()
+        .copied()
+        .filter(|&v| !ed.is_dead(v) && !ed.tets_of(v).is_empty())
+        .collect();
+    let scale: f64 = measured
+        .iter()
+        .filter(|&&v| !ed.is_dead(v))
+        .map(|&v| ed.control_volume(v))
+        .sum();
+    for _ in 0..GIVE_BACK_ROUNDS {
+        ed.settle_thickness(&measured);
+        let change = before - volume_excess(ed, &measured);
+        if !(change.abs() > EXCESS_TOLERANCE * scale)
+            || !restore_measured_volume(ed, &movers, change, None, quality_kept)
+        {
+            break;
+        }
+    }
+    ed.settle_thickness(&measured);
+    out
+}
+
+/// Whether any of `vs` or their neighbours is a sheet or filament particle (has a free
+/// triangle or segment), without allocating: the cheap test that spares a collapse among
+/// tets only the measuring of [`keeping_measured_volume`].
+pub fn near_codimensional(ed: &MeshEditor, vs: &[u32]) -> bool {
+    let codim = |v: u32| !ed.tris_of(v).is_empty() || !ed.segs_of(v).is_empty();
+    vs.iter().any(|&v| {
+        codim(v)
+            || ed
+                .tets_of(v)
+                .iter()
+                .any(|&t| ed.complex.tets[t as usize].iter().any(|&w| codim(w)))
+    })
+}
+
+/// Give-back rounds of [`keeping_measured_volume`] (a particle whose share crosses m/ρ
+/// switches its counting rule, which the linear step cannot see; the next round takes it).
+pub const GIVE_BACK_ROUNDS: usize = 3;
+
+/// A transition's volume change below this fraction of its group's volume is left alone.
+const EXCESS_TOLERANCE: f64 = 1e-13;
+
 /// ∂V/∂x_j of the signed volume of tet `q` (positions): (1/6) (x_c − x_a) × (x_b − x_a)
 /// for the even permutation (j, a, b, c) of (0, 1, 2, 3).
 fn volume_gradient(q: [DVec3; 4], j: usize) -> DVec3 {

@@ -522,3 +522,87 @@ fn boundary_collapses_keep_the_volume() {
         "worst relative measured volume change {worst_measured:e} over {without_flaps} collapses"
     );
 }
+
+/// The measured volume kept to 1e-12 relative.
+fn assert_kept(before: f64, after: f64) {
+    assert!(
+        ((after - before) / before).abs() <= 1e-12,
+        "volume {before:e} -> {after:e} m³"
+    );
+}
+
+/// A tet (0, 1, 2, 3) with a free cap triangle (0, 1, 4) beyond vertex 1 along edge
+/// (0, 1), a sheet 1 mm thick: its longest edge is (0, 4), and of its two shorter edges
+/// (0, 1) is the tet's.
+fn tet_with_cap_triangle() -> Complex {
+    let mut c = Complex::default();
+    for x in [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [2.0, 0.1, 0.0],
+    ] {
+        add(&mut c, x);
+    }
+    c.tets.push([0, 1, 2, 3]);
+    c.tris.push([0, 1, 4]);
+    make_consistent(
+        &mut c,
+        &|i| if [0, 1, 4].contains(&i) { 1e-3 } else { 0.0 },
+        0.0,
+    );
+    c
+}
+
+/// Regression (the 10,000-step soak, where every thinned triangle lost volume): thinning
+/// a cap triangle whose shorter edge lies on a tet leaves that edge's vertex with tets
+/// only, and its sheet volume m/ρ − tet share was no longer counted. The transition now
+/// gives the change back by moving the tet's vertices: the measured volume is kept to
+/// 1e-12, where the bare transition loses the sheet's share.
+#[test]
+fn thinning_a_cap_on_a_tet_keeps_the_volume() {
+    use crate::mesh::restore_volume::keeping_measured_volume;
+    use crate::mesh::transitions::thin_triangle;
+    let (before, bare) = volume_through(tet_with_cap_triangle(), |ed| {
+        thin_triangle(ed, 0);
+    });
+    assert!(
+        (before - bare) / before > 1e-3,
+        "the bare thinning should lose vertex 0's sheet volume: {before:e} -> {bare:e} m³"
+    );
+    let mut segs = 0;
+    let (before, after) = volume_through(tet_with_cap_triangle(), |ed| {
+        segs = keeping_measured_volume(ed, &[0, 1, 4], 0.5, |ed| thin_triangle(ed, 0));
+    });
+    assert_eq!(segs, 1, "segment (1, 4) made");
+    assert_kept(before, after);
+}
+
+/// A flat tet whose vertices carry 1.05 times their tet share (as an advection leaves the
+/// masses of a thinning region: their shares shrank, the masses did not) becomes a sheet
+/// whose vertices count m/ρ: the bare flattening makes volume, the kept one gives it back
+/// by moving the neighbouring tets' vertices, to 1e-12.
+#[test]
+fn flattening_with_masses_over_their_shares_keeps_the_volume() {
+    use crate::mesh::restore_volume::keeping_measured_volume;
+    let heavy = || {
+        let mut c = sliver_with_neighbours_on(0);
+        for i in 0..4 {
+            c.particles.mass[i] *= 1.05;
+        }
+        c
+    };
+    let (before, bare) = volume_through(heavy(), |ed| {
+        flatten_tet(ed, 0);
+    });
+    assert!(
+        (bare - before) / before > 1e-3,
+        "the bare flattening should make volume: {before:e} -> {bare:e} m³"
+    );
+    let (before, after) = volume_through(heavy(), |ed| {
+        let tt = ed.complex.tets[0];
+        keeping_measured_volume(ed, &tt, 0.5, |ed| flatten_tet(ed, 0));
+    });
+    assert_kept(before, after);
+}
