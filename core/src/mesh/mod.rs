@@ -117,16 +117,21 @@ pub struct RemeshSettings {
     /// Give back the measured volume that an operation changes by changing particles'
     /// counting rule — codimension transitions (flattening a tet, thinning or rupturing a
     /// triangle), surface-sliver removals and collapses beside sheets and filaments — by
-    /// moving the surrounding tet vertices ([`restore_volume::keeping_measured_volume`];
-    /// on by default). Off, each keeps its change: a vertex that joins or leaves a sheet
-    /// switches between counting its tet share and max(m/ρ, share). A simulation with
-    /// solids turns it off, as it does `collapse_off_edge` ([`crate::step::Simulation`]'s
-    /// remesh stage): on, the flat-stroke golden replay (a brush on the canvas) ran 29,280
-    /// steps instead of 484 and its tail broke into 1,163 segments; with only the
-    /// transitions giving back (collapses not), 891 steps, 197 segments and the tail torn
-    /// off. Why is not yet understood (the simulation's projection corrects the volume
-    /// anyway). The quick pour, whose drift at its frames fell from 2.5e-3 to 7.7e-5 with
-    /// it, keeps the old figure.
+    /// moving the surrounding tet vertices ([`restore_volume::keeping_measured_volume`]).
+    /// Off, each keeps its change: a vertex that joins or leaves a sheet switches between
+    /// counting its tet share and max(m/ρ, share).
+    ///
+    /// **Off by default**, as measured. On, the remeshing's own change in the soak falls
+    /// to rounding per operation (20 cells, 300 steps: collapses 2.5e-12 absolute over
+    /// 17,580), but the full 10,000-step soak drifted 1.177e-3 (1.14e-3 off: the drift is
+    /// the advection's, and the trajectory moved) and a tet with a 0.97° dihedral angle
+    /// survived a step (1.00° off; the moves may halve a tet's quality). In a simulation
+    /// with solids ([`crate::step::Simulation`]'s remesh stage turns it off there even when
+    /// asked for) the flat-stroke golden replay ran 29,280 steps instead of 484 and its
+    /// tail broke into 1,163 segments: the move changes the movers' W without moving
+    /// mass, so their densities m/W are off and the projection's volume correction kicks
+    /// them. With a density rebalance after the move (an experiment) flat-stroke ran 496
+    /// steps and looked as before.
     pub give_back_volume: bool,
 }
 
@@ -147,7 +152,7 @@ impl Default for RemeshSettings {
             metric: glam::DVec3::ONE,
             collapse_embedded_slivers: false,
             collapse_off_edge: true,
-            give_back_volume: true,
+            give_back_volume: false,
         }
     }
 }
