@@ -22,7 +22,7 @@ use glam::DVec3;
 
 use super::editor::MeshEditor;
 use super::quality::tet_quality;
-use super::restore_volume::restore_measured_volume;
+use super::restore_volume::{restore_measured_volume, volume_excess};
 use super::spatial_hash::close_pairs;
 
 /// Smallest fraction of its quality a tet may keep when the surface moves to give back the
@@ -166,12 +166,11 @@ pub fn try_snap(ed: &mut MeshEditor, i: u32, j: u32, min_quality: f64) -> bool {
 
 /// Σ (W_n − m/ρ) over the live particles of `group` and `extra` (each counted once).
 fn volume_error(ed: &MeshEditor, group: &[u32], extra: &[u32]) -> f64 {
-    let p = &ed.complex.particles;
-    extra
+    let vs: Vec<u32> = extra
         .iter()
+        .copied()
         .filter(|v| !group.contains(v))
-        .chain(group)
-        .filter(|&&v| !ed.is_dead(v))
-        .map(|&v| ed.control_volume(v) - p.mass[v as usize] / p.density[v as usize])
-        .sum()
+        .chain(group.iter().copied())
+        .collect();
+    volume_excess(ed, &vs)
 }
