@@ -455,9 +455,10 @@ impl Simulation {
         self.viscosity.resize(n1, 0.0);
         self.shear_rate.resize(n1, 0.0);
         if let Some(mut rs) = self.settings.remesh {
-            // A collapse's off-edge step and the volume give-back move vertices along the
-            // surface normal, into or off a solid they may rest on (see
-            // `RemeshSettings::collapse_off_edge` and `RemeshSettings::give_back_volume`).
+            // A collapse's off-edge step moves a vertex along the surface normal, into or
+            // off a solid it may rest on (see `RemeshSettings::collapse_off_edge`); the
+            // volume give-back moves vertices without moving mass, which the projection's
+            // volume correction then kicks (see `RemeshSettings::give_back_volume`).
             rs.collapse_off_edge &= self.solids.is_empty();
             rs.give_back_volume &= self.solids.is_empty();
             if let Some(rules) = &self.settings.length_scale {
