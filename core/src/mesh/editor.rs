@@ -497,6 +497,17 @@ impl MeshEditor {
         out
     }
 
+    /// `vs` and every particle sharing an element with one of them, sorted, each once.
+    pub fn ring(&self, vs: &[u32]) -> Vec<u32> {
+        let mut out: Vec<u32> = vs
+            .iter()
+            .flat_map(|&v| self.neighbours(v).into_iter().chain([v]))
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
     /// Number of live tets having the face `{a, b, c}`.
     pub fn face_tet_count(&self, a: u32, b: u32, c: u32) -> usize {
         self.vtet[a as usize]

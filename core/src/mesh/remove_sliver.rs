@@ -58,12 +58,7 @@ pub fn try_remove_surface_sliver(ed: &mut MeshEditor, t: u32) -> bool {
     }
     // The particles whose elements the move changes: the sliver's vertices and their
     // neighbours (every vertex of the star among them).
-    let mut group: Vec<u32> = tt
-        .iter()
-        .flat_map(|&v| ed.neighbours(v).into_iter().chain([v]))
-        .collect();
-    group.sort_unstable();
-    group.dedup();
+    let group = ed.ring(&tt);
     ed.settle_thickness(&group);
     // What the measured volume loses with the sliver: the quarters of its vertices whose
     // W_n is its geometry; a sheet particle with λ > 0 keeps W_n = m/ρ whatever its tets

@@ -198,12 +198,7 @@ pub fn keeping_measured_volume<R>(
     quality_kept: f64,
     op: impl FnOnce(&mut MeshEditor) -> R,
 ) -> R {
-    let mut group: Vec<u32> = around
-        .iter()
-        .flat_map(|&v| ed.neighbours(v).into_iter().chain([v]))
-        .collect();
-    group.sort_unstable();
-    group.dedup();
+    let group = ed.ring(around);
     let codimensional = |ed: &MeshEditor, v: u32| {
         !ed.is_dead(v) && (!ed.tris_of(v).is_empty() || !ed.segs_of(v).is_empty())
     };
@@ -211,13 +206,7 @@ pub fn keeping_measured_volume<R>(
     // Measured over the movers' whole stars: moving a vertex changes the shares of its
     // tets' other vertices, one ring further out (after any of these operations every
     // star lies within the ring it had before).
-    let mut measured: Vec<u32> = group
-        .iter()
-        .flat_map(|&v| ed.neighbours(v))
-        .chain(group.iter().copied())
-        .collect();
-    measured.sort_unstable();
-    measured.dedup();
+    let measured = ed.ring(&group);
     ed.settle_thickness(&measured);
     let before = volume_excess(ed, &measured);
     let out = op(ed);
