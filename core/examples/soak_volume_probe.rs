@@ -61,6 +61,10 @@ fn main() {
         ..RemeshSettings::default()
     };
     let v0 = measured_volume(&mut c, 0.0).unwrap();
+    // SURF=f: the surface length-scale rule with factor f, applied every step (FAST only).
+    let surf: Option<f64> = std::env::var("SURF").ok().and_then(|s| s.parse().ok());
+    let h0 = c.particles.length_scale[0];
+    let clock = std::time::Instant::now();
     // kind -> (count, signed sum, abs sum) of relative volume changes.
     let mut book: BTreeMap<&'static str, (usize, f64, f64)> = BTreeMap::new();
     // kind -> (signed geometric change, signed codim-excess change).
@@ -109,10 +113,28 @@ fn main() {
                 *x = field.advect(*x, t, dt);
             }
             t += dt;
+            if let Some(f) = surf {
+                let rules = furrow_core::mesh::length_scale::LengthScaleRules {
+                    base: vec![h0],
+                    codim_factor: [1.0; 4],
+                    near_solid_distance: 0.0,
+                    near_solid_factor: 1.0,
+                    surface_factor: f,
+                };
+                let inc = furrow_core::complex::Incidence::new(&c);
+                rules.apply(&mut c, &inc, &[], t);
+            }
             c = furrow_core::mesh::remesh(c, &settings).0;
             if every > 0 && (step + 1) % every == 0 {
                 let v = measured_volume(&mut c.clone(), 0.0).unwrap();
-                println!("step {}: drift {:+.3e}", step + 1, (v - v0) / v0);
+                println!(
+                    "step {}: drift {:+.3e} particles {} tets {} {:.1} s",
+                    step + 1,
+                    (v - v0) / v0,
+                    c.particles.len(),
+                    c.tets.len(),
+                    clock.elapsed().as_secs_f64()
+                );
             }
             continue;
         }

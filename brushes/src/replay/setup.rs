@@ -78,6 +78,7 @@ pub fn build_simulation(
             codim_factor: [1.0, 1.0, 1.0, 1.0],
             near_solid_distance: 0.0,
             near_solid_factor: 1.0,
+            surface_factor: 1.0,
         }),
     };
     let mut canvas = Solid::new(

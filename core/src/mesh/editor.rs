@@ -528,7 +528,16 @@ impl MeshEditor {
         }
         self.vtet[i].iter().any(|&t| {
             let tt = self.complex.tets[t as usize];
-            let others: Vec<u32> = tt.iter().copied().filter(|&v| v != a).collect();
+            // The three other vertices, in the tet's order (no allocation: this runs for
+            // every collapse candidate).
+            let mut others = [0u32; 3];
+            let mut n = 0;
+            for &v in &tt {
+                if v != a && n < 3 {
+                    others[n] = v;
+                    n += 1;
+                }
+            }
             (0..3).any(|k| {
                 let (b, c) = (others[k], others[(k + 1) % 3]);
                 self.face_tet_count(a, b, c) == 1

@@ -2,7 +2,15 @@
 //! high-codimension particles (pizza) or near solids (knife)". Each step, before remeshing,
 //! every particle's h is set from its material's base scale times the factor of its
 //! codimension, times the near-solid factor when it lies within the given distance of a
-//! solid's surface. The remesher's split and collapse thresholds use the edge means of h.
+//! solid's surface, times the surface factor when it is a tet particle on the free surface
+//! of the tet region. The remesher's split and collapse thresholds use the edge means of h.
+//!
+//! Why a surface rule: advection keeps a divergence-free flow's volume only up to the
+//! piecewise-linear interpolation of the flow on the mesh's surface,
+//! d/dt Σ V = ∮ (u_I − u)·n dA = O(h²), and a split places its particle on the chord of a
+//! curved image, so each split–collapse cycle leaves part of that error behind. Interior
+//! particles move no volume across the surface; a finer h on the surface alone shrinks the
+//! error as h² at the cost of particles near the surface only.
 
 use crate::complex::{Complex, Incidence};
 use crate::contact::Solid;
@@ -18,17 +26,29 @@ pub struct LengthScaleRules {
     pub near_solid_distance: f64,
     /// Factor near solids (1 = none).
     pub near_solid_factor: f64,
+    /// Factor on tet particles on the free surface of the tet region, on a face of exactly
+    /// one tet (1 = none).
+    pub surface_factor: f64,
 }
 
 impl LengthScaleRules {
     /// Sets every particle's h from the rules at time `t`.
     pub fn apply(&self, c: &mut Complex, inc: &Incidence, solids: &[Solid], t: f64) {
+        let surface = if self.surface_factor != 1.0 {
+            tet_surface_vertices(c)
+        } else {
+            Vec::new()
+        };
         let p = &mut c.particles;
         for i in 0..p.len() {
             let Some(&base) = self.base.get(p.material[i] as usize) else {
                 continue;
             };
-            let mut h = base * self.codim_factor[inc.codimension(i) as usize];
+            let codim = inc.codimension(i);
+            let mut h = base * self.codim_factor[codim as usize];
+            if codim == 0 && surface.get(i).copied().unwrap_or(false) {
+                h *= self.surface_factor;
+            }
             if self.near_solid_factor != 1.0 && self.near_solid_distance > 0.0 {
                 let near = solids
                     .iter()
@@ -40,6 +60,31 @@ impl LengthScaleRules {
             p.length_scale[i] = h;
         }
     }
+}
+
+/// Which particles lie on a face of exactly one tet (one sort of every tet face).
+fn tet_surface_vertices(c: &Complex) -> Vec<bool> {
+    let mut faces: Vec<[u32; 3]> = Vec::with_capacity(4 * c.tets.len());
+    for t in &c.tets {
+        let mut k = *t;
+        k.sort_unstable();
+        faces.extend([
+            [k[1], k[2], k[3]],
+            [k[0], k[2], k[3]],
+            [k[0], k[1], k[3]],
+            [k[0], k[1], k[2]],
+        ]);
+    }
+    faces.sort_unstable();
+    let mut out = vec![false; c.particles.len()];
+    for run in faces.chunk_by(|a, b| a == b) {
+        if run.len() == 1 {
+            for &v in &run[0] {
+                out[v as usize] = true;
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -83,6 +128,7 @@ mod tests {
             codim_factor: [1.0, 0.5, 0.25, 0.25],
             near_solid_distance: 0.01,
             near_solid_factor: 0.5,
+            surface_factor: 1.0,
         };
         let inc = Incidence::new(&c);
         rules.apply(&mut c, &inc, &[floor], 0.0);
@@ -95,6 +141,53 @@ mod tests {
         assert!(
             h[n_block..].iter().all(|&x| x == 0.005),
             "filament: base × 1/4"
+        );
+    }
+
+    #[test]
+    fn the_surface_factor_refines_the_free_surface_only() {
+        let mut c = Complex::default();
+        let attr = ShapeAttributes {
+            density: 1000.0,
+            length_scale: 1.0,
+            ..Default::default()
+        };
+        // A 3×3×3 block of unit cells: its 4×4×4 lattice points, 8 of them inside.
+        add_tet_block(
+            &mut c,
+            DVec3::ZERO,
+            DVec3::splat(3.0),
+            [3; 3],
+            [false; 3],
+            attr,
+            &|_| true,
+        );
+        let n_block = c.particles.len();
+        // A filament beside it: its particles are codimension 2, not tet surface.
+        let pts = [DVec3::new(10.0, 0.0, 0.0), DVec3::new(11.0, 0.0, 0.0)];
+        add_filament(&mut c, &pts, 2, 1e-3, false, attr);
+        let rules = LengthScaleRules {
+            base: vec![0.02],
+            codim_factor: [1.0, 1.0, 0.25, 0.25],
+            near_solid_distance: 0.0,
+            near_solid_factor: 1.0,
+            surface_factor: 0.5,
+        };
+        let inc = Incidence::new(&c);
+        rules.apply(&mut c, &inc, &[], 0.0);
+        let h = &c.particles.length_scale;
+        let mut inside = 0;
+        for i in 0..n_block {
+            let x = c.particles.x[i];
+            let interior = (0..3).all(|k| x[k] > 0.5 && x[k] < 2.5);
+            inside += interior as usize;
+            let want = if interior { 0.02 } else { 0.01 };
+            assert_eq!(h[i], want, "block particle {i} at {x}");
+        }
+        assert_eq!(inside, 8, "the block's interior lattice points");
+        assert!(
+            h[n_block..].iter().all(|&x| x == 0.005),
+            "filament: base × 1/4, no surface factor"
         );
     }
 }

@@ -245,6 +245,10 @@ pub(crate) fn by_key_then_ids(x: &(f64, u32, u32), y: &(f64, u32, u32)) -> std::
 /// remeshed Huppert puddle (every edge's collapse made an edge just over the threshold).
 pub const EMBEDDED_SLIVER_STRETCH: f64 = 2.0;
 
+/// How many times stage 5 sweeps the tets for flat ones (a sweep after one that changed
+/// nothing is skipped).
+pub const FLAT_SWEEPS: usize = 3;
+
 /// Tries to collapse edge (a, b) in the preferred direction (the survivor is the boundary
 /// vertex, else the heavier, else the lower index), then the other.
 fn collapse_either(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimits) -> bool {
@@ -415,40 +419,55 @@ pub fn remesh_observed(
             }
         }
     }
-    for t in 0..ed.complex.tets.len() as u32 {
-        if !ed.tet_alive(t) {
-            continue;
-        }
-        let tt = ed.complex.tets[t as usize];
-        let p = ed.mshape(tt);
-        // A flat tet with two or more boundary faces is where the volume itself has become
-        // thin: it turns into sheet. Elsewhere only the hopeless ones go (what flips and
-        // collapses could not fix), since their faces are shared and deleting them loses
-        // their (tiny) volume.
-        let boundary_faces = || {
-            (0..4)
-                .filter(|&k| {
-                    let f: Vec<u32> = (0..4).filter(|&m| m != k).map(|m| tt[m]).collect();
-                    ed.face_tet_count(f[0], f[1], f[2]) == 1
+    // A removal moves its neighbours' vertices, so a tet already passed may have fallen
+    // under the dihedral floor: sweep again for those only while a sweep changed anything
+    // (at most FLAT_SWEEPS), so that none survives the pass. The later sweeps leave the
+    // thin-volume rule alone: it would eat one more layer of a thinning volume per sweep
+    // (with it, the flat-stroke golden's tapering tail stayed a thick blob).
+    for sweep in 0..FLAT_SWEEPS {
+        let mut changed = false;
+        for t in 0..ed.complex.tets.len() as u32 {
+            if !ed.tet_alive(t) {
+                continue;
+            }
+            let tt = ed.complex.tets[t as usize];
+            let p = ed.mshape(tt);
+            // A flat tet with two or more boundary faces is where the volume itself has become
+            // thin: it turns into sheet. Elsewhere only the hopeless ones go (what flips and
+            // collapses could not fix), since their faces are shared and deleting them loses
+            // their (tiny) volume.
+            let boundary_faces = || {
+                (0..4)
+                    .filter(|&k| {
+                        let f: Vec<u32> = (0..4).filter(|&m| m != k).map(|m| tt[m]).collect();
+                        ed.face_tet_count(f[0], f[1], f[2]) == 1
+                    })
+                    .count()
+            };
+            // The dihedral test only where quality is poor (a tet of volume–length quality
+            // ≥ 0.5 has no dihedral angle near 1°; the soak test measures every angle).
+            let flat = (quality::tet_quality(p) < 0.5
+                && quality::tet_min_dihedral_deg(p) < s.min_dihedral_deg)
+                || (sweep == 0
+                    && quality::tet_min_altitude(p) < s.c_flat * ed.mean_h(&tt)
+                    && boundary_faces() >= 2);
+            if flat
+                && kept(&mut ed, &tt, s, |ed| {
+                    remove_sliver::try_remove_surface_sliver(ed, t)
                 })
-                .count()
-        };
-        // The dihedral test only where quality is poor (a tet of volume–length quality
-        // ≥ 0.5 has no dihedral angle near 1°; the soak test measures every angle).
-        let flat = (quality::tet_quality(p) < 0.5
-            && quality::tet_min_dihedral_deg(p) < s.min_dihedral_deg)
-            || (quality::tet_min_altitude(p) < s.c_flat * ed.mean_h(&tt) && boundary_faces() >= 2);
-        if flat
-            && kept(&mut ed, &tt, s, |ed| {
-                remove_sliver::try_remove_surface_sliver(ed, t)
-            })
-        {
-            r.slivers_removed += 1;
-            after(&ed, "remove surface sliver");
-        } else if flat {
-            kept(&mut ed, &tt, s, |ed| transitions::flatten_tet(ed, t));
-            r.tets_flattened += 1;
-            after(&ed, "flatten tet");
+            {
+                r.slivers_removed += 1;
+                changed = true;
+                after(&ed, "remove surface sliver");
+            } else if flat {
+                kept(&mut ed, &tt, s, |ed| transitions::flatten_tet(ed, t));
+                r.tets_flattened += 1;
+                changed = true;
+                after(&ed, "flatten tet");
+            }
+        }
+        if !changed {
+            break;
         }
     }
 

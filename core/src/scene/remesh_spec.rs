@@ -41,6 +41,8 @@ pub struct RemeshSpec {
     pub near_solid_distance: Option<f64>,
     /// Length-scale factor near solids.
     pub near_solid_factor: Option<f64>,
+    /// Length-scale factor on the free surface of the tet region.
+    pub surface_factor: Option<f64>,
     /// Scale of x, y, z in the meshing space (default [1, 1, 1]; see
     /// [`RemeshSettings::metric`]): `[1, 1, 4]` meshes a thin layer with tets 4 times wider
     /// than high. Length scales are meshing-space lengths.
@@ -201,6 +203,8 @@ impl RemeshSpec {
                 100.0,
             )?
             .unwrap_or(1.0),
+            surface_factor: check(file, "surface_factor", self.surface_factor, 0.01, 100.0)?
+                .unwrap_or(1.0),
         };
         Ok(Some((s, rules)))
     }
@@ -316,6 +320,25 @@ mod tests {
             .to_string();
         assert!(
             e.contains("scene.toml") && e.contains("remesh.metric.y"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_surface_factor_reaches_the_rules_and_is_checked() {
+        let (_, r) = spec("surface_factor = 0.7")
+            .build("scene.toml", vec![1e-3])
+            .unwrap()
+            .unwrap();
+        assert_eq!(r.surface_factor, 0.7);
+        let (_, d) = spec("").build("scene.toml", vec![1e-3]).unwrap().unwrap();
+        assert_eq!(d.surface_factor, 1.0);
+        let e = spec("surface_factor = 0.0")
+            .build("scene.toml", vec![1e-3])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("scene.toml") && e.contains("surface_factor"),
             "{e}"
         );
     }

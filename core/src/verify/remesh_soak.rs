@@ -3,6 +3,12 @@
 //! ([`crate::mesh::invariants::check_complex`]), mass is exact, no tet with a dihedral angle
 //! under 1° survives; at the end the volume drift (Σ W_n after the thickness update against
 //! the start) is within 0.1 %. Reports the tet quality distribution.
+//!
+//! The ball is meshed with one length-scale rule, [`SOAK_SURFACE_FACTOR`] on its free
+//! surface: advection keeps the flow's volume only up to the flow's linear interpolation
+//! across the surface (O(h²)), and the splits and collapses of each stretch and return leave
+//! part of that error behind. With a uniform h the full soak drifted 1.14e-3 (the remeshing's
+//! own change was a small part: about 5e-7 per operation kind with the give-back on).
 
 use glam::DVec3;
 
@@ -11,6 +17,7 @@ use super::smooth_field::SmoothField;
 use crate::complex::volumes::ElementGeometry;
 use crate::complex::{Complex, ControlVolumes, DofMap, Incidence};
 use crate::mesh::invariants::{TetQualityStats, check_complex, tet_quality_stats};
+use crate::mesh::length_scale::LengthScaleRules;
 use crate::mesh::{RemeshReport, RemeshSettings, remesh};
 use crate::scene::build::{ShapeAttributes, add_tet_ball};
 
@@ -47,11 +54,54 @@ pub struct SoakRun {
     pub counts: (usize, usize, usize, usize),
 }
 
+/// What the soak checks after a step.
+struct StepCheck {
+    valid: Result<(), String>,
+    mass: f64,
+    min_dihedral_deg: Option<f64>,
+}
+
+impl StepCheck {
+    fn of(c: &Complex) -> StepCheck {
+        let valid = check_complex(c);
+        let q = tet_quality_stats(c);
+        StepCheck {
+            valid,
+            mass: c.particles.total_mass(),
+            min_dihedral_deg: (q.count > 0).then_some(q.min_dihedral_deg),
+        }
+    }
+}
+
+/// The soak's meshing length-scale factor on the ball's free surface (interior 1). At 20
+/// cells over 2,000 steps the drift was 2.7e-4 with 1 and 3.0e-5 with 0.7; at 33 cells it
+/// costs 21 % more particles (40.5k against 33.5k at step 100) and 12 % more tets.
+pub const SOAK_SURFACE_FACTOR: f64 = 0.7;
+
+/// The soak's length-scale rules for a ball of `cells` lattice cells across.
+pub fn soak_rules(cells: usize) -> LengthScaleRules {
+    LengthScaleRules {
+        base: vec![crate::scene::spec::LATTICE_H * soak_cell(cells)],
+        codim_factor: [1.0; 4],
+        near_solid_distance: 0.0,
+        near_solid_factor: 1.0,
+        surface_factor: SOAK_SURFACE_FACTOR,
+    }
+}
+
+/// The soak ball's radius (m).
+const SOAK_RADIUS: f64 = 0.05;
+
+/// The lattice cell of a soak ball `cells` cells across (m).
+fn soak_cell(cells: usize) -> f64 {
+    2.0 * SOAK_RADIUS / cells as f64
+}
+
 /// The soak's start: a tet ball of radius 5 cm, `cells` lattice cells across, the reversible
 /// random flow of `seed` (period 200 steps) and the step Δt.
 pub fn soak_start(cells: usize, seed: u64) -> (Complex, SmoothField, f64) {
-    let radius = 0.05;
-    let h = 2.0 * radius / cells as f64;
+    let radius = SOAK_RADIUS;
+    let h = soak_cell(cells);
     let mut c = Complex::default();
     let attr = ShapeAttributes {
         material: 0,
@@ -70,8 +120,8 @@ pub fn soak_start(cells: usize, seed: u64) -> (Complex, SmoothField, f64) {
 }
 
 /// Runs the soak: a ball of `cells` lattice cells across its diameter (radius 5 cm),
-/// `steps` steps of RK4 advection in the reversible field (period 200 steps) plus one
-/// remesh pass each.
+/// `steps` steps of RK4 advection in the reversible field (period 200 steps), the length
+/// scales set by [`soak_rules`], and one remesh pass each.
 pub fn run_soak(cells: usize, steps: usize, seed: u64) -> SoakRun {
     run_soak_reporting(cells, steps, seed, &mut |_, _| {})
 }
@@ -87,6 +137,7 @@ pub fn run_soak_reporting(
     let (mut c, field, dt) = soak_start(cells, seed);
     let particles = c.particles.len();
     let settings = RemeshSettings::default();
+    let rules = soak_rules(cells);
     let mass0 = c.particles.total_mass();
     let mut run = SoakRun {
         particles,
@@ -106,27 +157,57 @@ pub fn run_soak_reporting(
             return run;
         }
     };
+    // The checks of step k (validity, mass, tet quality: a quarter of a step's time at 21k
+    // particles) run on a second thread on a copy of the complex while step k + 1 advects
+    // and remeshes; they read the copy only, so the trajectory and every figure are those
+    // of the serial loop. A fault found at step k discards step k + 1 (whose remesh of an
+    // invalid complex may even panic: that panic is caught and the fault reported).
     let mut t = 0.0;
-    for step in 0..steps {
-        for x in c.particles.x.iter_mut() {
-            *x = field.advect(*x, t, dt);
+    let faulted = std::thread::scope(|scope| {
+        let mut pending: Option<(usize, std::thread::ScopedJoinHandle<'_, StepCheck>)> = None;
+        for step in 0..=steps {
+            let next = if step < steps {
+                for x in c.particles.x.iter_mut() {
+                    *x = field.advect(*x, t, dt);
+                }
+                t += dt;
+                let inc = Incidence::new(&c);
+                rules.apply(&mut c, &inc, &[], t);
+                let taken = std::mem::take(&mut c);
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| remesh(taken, &settings)))
+                    .ok()
+            } else {
+                None
+            };
+            if let Some((k, handle)) = pending.take() {
+                let check = handle.join().expect("the soak's check thread panicked");
+                if let Err(e) = check.valid {
+                    run.fault = Some(format!("step {k}: {e}"));
+                    return true;
+                }
+                run.mass_error = run.mass_error.max((check.mass - mass0).abs() / mass0);
+                if let Some(d) = check.min_dihedral_deg {
+                    run.worst_dihedral_deg = run.worst_dihedral_deg.min(d);
+                }
+                run.steps = k + 1;
+                progress(k + 1, &run);
+            }
+            if step == steps {
+                break;
+            }
+            let Some((remeshed, _lineage, rep)) = next else {
+                run.fault = Some(format!("step {step}: the remesh panicked"));
+                return true;
+            };
+            c = remeshed;
+            run.ops += rep;
+            let copy = c.clone();
+            pending = Some((step, scope.spawn(move || StepCheck::of(&copy))));
         }
-        t += dt;
-        let (next, _lineage, rep) = remesh(c, &settings);
-        c = next;
-        run.ops += rep;
-        if let Err(e) = check_complex(&c) {
-            run.fault = Some(format!("step {step}: {e}"));
-            return run;
-        }
-        let mass = c.particles.total_mass();
-        run.mass_error = run.mass_error.max((mass - mass0).abs() / mass0);
-        let q = tet_quality_stats(&c);
-        if q.count > 0 {
-            run.worst_dihedral_deg = run.worst_dihedral_deg.min(q.min_dihedral_deg);
-        }
-        run.steps = step + 1;
-        progress(step + 1, &run);
+        false
+    });
+    if faulted {
+        return run;
     }
     match measured_volume(&mut c, 0.0) {
         Ok(v) => run.volume_drift = (v - v0).abs() / v0,
