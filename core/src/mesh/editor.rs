@@ -548,37 +548,12 @@ impl MeshEditor {
     /// [`MeshEditor::is_boundary_vertex`] for every particle at once, from one sort of all
     /// tet faces (a face met once is on the boundary).
     pub fn boundary_vertices(&self) -> Vec<bool> {
-        let n = self.len();
-        let mut faces: Vec<[u32; 3]> = Vec::with_capacity(4 * self.complex.tets.len());
-        for (t, tt) in self.complex.tets.iter().enumerate() {
-            if !self.tet_alive[t] {
-                continue;
-            }
-            let mut k = *tt;
-            k.sort_unstable();
-            faces.push([k[1], k[2], k[3]]);
-            faces.push([k[0], k[2], k[3]]);
-            faces.push([k[0], k[1], k[3]]);
-            faces.push([k[0], k[1], k[2]]);
-        }
-        faces.sort_unstable();
-        let mut out: Vec<bool> = (0..n)
-            .map(|i| {
-                !self.vtri[i].is_empty() || !self.vseg[i].is_empty() || self.vtet[i].is_empty()
-            })
-            .collect();
-        let mut k = 0;
-        while k < faces.len() {
-            let mut j = k + 1;
-            while j < faces.len() && faces[j] == faces[k] {
-                j += 1;
-            }
-            if j - k == 1 {
-                for &v in &faces[k] {
-                    out[v as usize] = true;
-                }
-            }
-            k = j;
+        let live = (self.complex.tets.iter().enumerate())
+            .filter(|&(t, _)| self.tet_alive[t])
+            .map(|(_, tt)| *tt);
+        let mut out = on_a_free_tet_face(self.len(), live);
+        for (i, o) in out.iter_mut().enumerate() {
+            *o |= !self.vtri[i].is_empty() || !self.vseg[i].is_empty() || self.vtet[i].is_empty();
         }
         out
     }
@@ -695,6 +670,31 @@ impl MeshEditor {
         compact(&mut complex.segs, &seg_alive, &remap);
         (complex, lineage)
     }
+}
+
+/// Which of `n` particles lie on a face of exactly one of `tets` (the free surface of the
+/// tet region), from one sort of every tet face.
+pub fn on_a_free_tet_face(n: usize, tets: impl Iterator<Item = [u32; 4]>) -> Vec<bool> {
+    let mut faces: Vec<[u32; 3]> = Vec::with_capacity(4 * tets.size_hint().0);
+    for mut k in tets {
+        k.sort_unstable();
+        faces.extend([
+            [k[1], k[2], k[3]],
+            [k[0], k[2], k[3]],
+            [k[0], k[1], k[3]],
+            [k[0], k[1], k[2]],
+        ]);
+    }
+    faces.sort_unstable();
+    let mut out = vec![false; n];
+    for run in faces.chunk_by(|a, b| a == b) {
+        if run.len() == 1 {
+            for &v in &run[0] {
+                out[v as usize] = true;
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]

@@ -14,6 +14,7 @@
 
 use crate::complex::{Complex, Incidence};
 use crate::contact::Solid;
+use crate::mesh::editor::on_a_free_tet_face;
 
 /// Scene rules for the meshing length scale.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,7 +36,7 @@ impl LengthScaleRules {
     /// Sets every particle's h from the rules at time `t`.
     pub fn apply(&self, c: &mut Complex, inc: &Incidence, solids: &[Solid], t: f64) {
         let surface = if self.surface_factor != 1.0 {
-            tet_surface_vertices(c)
+            on_a_free_tet_face(c.particles.len(), c.tets.iter().copied())
         } else {
             Vec::new()
         };
@@ -62,31 +63,6 @@ impl LengthScaleRules {
     }
 }
 
-/// Which particles lie on a face of exactly one tet (one sort of every tet face).
-fn tet_surface_vertices(c: &Complex) -> Vec<bool> {
-    let mut faces: Vec<[u32; 3]> = Vec::with_capacity(4 * c.tets.len());
-    for t in &c.tets {
-        let mut k = *t;
-        k.sort_unstable();
-        faces.extend([
-            [k[1], k[2], k[3]],
-            [k[0], k[2], k[3]],
-            [k[0], k[1], k[3]],
-            [k[0], k[1], k[2]],
-        ]);
-    }
-    faces.sort_unstable();
-    let mut out = vec![false; c.particles.len()];
-    for run in faces.chunk_by(|a, b| a == b) {
-        if run.len() == 1 {
-            for &v in &run[0] {
-                out[v as usize] = true;
-            }
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use glam::DVec3;
@@ -95,27 +71,34 @@ mod tests {
     use crate::contact::SolidShape;
     use crate::scene::build::{ShapeAttributes, add_filament, add_tet_block};
 
-    #[test]
-    fn codimension_and_solid_factors_set_the_length_scale() {
+    /// A cube of `cells`³ lattice cells from the origin to `size`, and a two-point filament
+    /// from `a` to `b`; returns the complex and the cube's particle count.
+    fn block_and_filament(size: f64, cells: usize, a: DVec3, b: DVec3) -> (Complex, usize) {
         let mut c = Complex::default();
         let attr = ShapeAttributes {
             density: 1000.0,
             length_scale: 1.0,
             ..Default::default()
         };
-        // A tet block on the floor z = 0, and a filament high above it.
         add_tet_block(
             &mut c,
             DVec3::ZERO,
-            DVec3::splat(0.1),
-            [2; 3],
+            DVec3::splat(size),
+            [cells; 3],
             [false; 3],
             attr,
             &|_| true,
         );
         let n_block = c.particles.len();
-        let pts = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.1, 0.0, 1.0)];
-        add_filament(&mut c, &pts, 2, 1e-3, false, attr);
+        add_filament(&mut c, &[a, b], 2, 1e-3, false, attr);
+        (c, n_block)
+    }
+
+    #[test]
+    fn codimension_and_solid_factors_set_the_length_scale() {
+        // A tet block on the floor z = 0, and a filament high above it.
+        let (mut c, n_block) =
+            block_and_filament(0.1, 2, DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.1, 0.0, 1.0));
         let floor = Solid::new(
             "floor",
             SolidShape::Plane {
@@ -146,26 +129,14 @@ mod tests {
 
     #[test]
     fn the_surface_factor_refines_the_free_surface_only() {
-        let mut c = Complex::default();
-        let attr = ShapeAttributes {
-            density: 1000.0,
-            length_scale: 1.0,
-            ..Default::default()
-        };
-        // A 3×3×3 block of unit cells: its 4×4×4 lattice points, 8 of them inside.
-        add_tet_block(
-            &mut c,
-            DVec3::ZERO,
-            DVec3::splat(3.0),
-            [3; 3],
-            [false; 3],
-            attr,
-            &|_| true,
+        // A 3×3×3 block of unit cells (its 4×4×4 lattice points, 8 of them inside) and a
+        // filament beside it, whose particles are codimension 2, not tet surface.
+        let (mut c, n_block) = block_and_filament(
+            3.0,
+            3,
+            DVec3::new(10.0, 0.0, 0.0),
+            DVec3::new(11.0, 0.0, 0.0),
         );
-        let n_block = c.particles.len();
-        // A filament beside it: its particles are codimension 2, not tet surface.
-        let pts = [DVec3::new(10.0, 0.0, 0.0), DVec3::new(11.0, 0.0, 0.0)];
-        add_filament(&mut c, &pts, 2, 1e-3, false, attr);
         let rules = LengthScaleRules {
             base: vec![0.02],
             codim_factor: [1.0, 1.0, 0.25, 0.25],
