@@ -224,7 +224,16 @@ pub fn run_soak_reporting(
 /// thread: 0.52 s a step at 160k–180k tets); quick = 1.3k for 200 (4 s).
 pub fn case(quick: bool) -> Vec<CaseResult> {
     let (cells, steps) = if quick { (12, 200) } else { (33, 10_000) };
-    let run = run_soak(cells, steps, 2015);
+    // The full run takes about an hour: say how far it is, on stderr, every 500 steps.
+    let run = run_soak_reporting(cells, steps, 2015, &mut |k, r| {
+        if !quick && k % 500 == 0 {
+            eprintln!(
+                "remesh-soak: step {k}/{steps}, worst dihedral so far {:.2}°, {} splits, {} \
+                 collapses",
+                r.worst_dihedral_deg, r.ops.splits, r.ops.collapses
+            );
+        }
+    });
     let q = &run.quality;
     let detail = format!(
         "{} particles, {}/{} steps; volume drift {:.3e} (≤ 1e-3); mass error {:.1e}; worst \
