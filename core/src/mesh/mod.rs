@@ -123,7 +123,7 @@ pub struct RemeshSettings {
     ///
     /// **Off by default**, as measured. On, the remeshing's own change in the soak falls
     /// to rounding per operation (20 cells, 300 steps: collapses 2.5e-12 absolute over
-    /// 17,580), but the full 10,000-step soak drifted 1.177e-3 (1.14e-3 off: the drift is
+    /// 17,580), but the full 10,000-step soak with a uniform h drifted 1.177e-3 (1.14e-3 off: the drift is
     /// the advection's, and the trajectory moved) and a tet with a 0.97° dihedral angle
     /// survived a step (1.00° off; the moves may halve a tet's quality). In a simulation
     /// with solids ([`crate::step::Simulation`]'s remesh stage turns it off there even when

@@ -75,7 +75,8 @@ impl StepCheck {
 
 /// The soak's meshing length-scale factor on the ball's free surface (interior 1). At 20
 /// cells over 2,000 steps the drift was 2.7e-4 with 1 and 3.0e-5 with 0.7; at 33 cells it
-/// costs 21 % more particles (40.5k against 33.5k at step 100) and 12 % more tets.
+/// costs 21 % more particles (40.5k against 33.5k at step 100) and 12 % more tets, and the
+/// full soak drifted 6.64e-4 (1.14e-3 with 1).
 pub const SOAK_SURFACE_FACTOR: f64 = 0.7;
 
 /// The soak's length-scale rules for a ball of `cells` lattice cells across.
@@ -220,8 +221,9 @@ pub fn run_soak_reporting(
     run
 }
 
-/// The `remesh-soak` case: full = 21.5k particles for 10,000 steps (about 1.5 hours on one
-/// thread: 0.52 s a step at 160k–180k tets); quick = 1.3k for 200 (4 s).
+/// The `remesh-soak` case: full = 21.5k particles for 10,000 steps (1 h 30 min on a 2-core
+/// machine beside other work: about 0.45 s a step at 180k–200k tets, its checks on a second
+/// thread); quick = 1.3k for 200 (5 s).
 pub fn case(quick: bool) -> Vec<CaseResult> {
     let (cells, steps) = if quick { (12, 200) } else { (33, 10_000) };
     // The full run takes about an hour: say how far it is, on stderr, every 500 steps.
