@@ -123,9 +123,10 @@ pub struct RemeshSettings {
     ///
     /// **Off by default**, as measured. On, the remeshing's own change in the soak falls
     /// to rounding per operation (20 cells, 300 steps: collapses 2.5e-12 absolute over
-    /// 17,580), but the full 10,000-step soak with a uniform h drifted 1.177e-3 (1.14e-3 off: the drift is
-    /// the advection's, and the trajectory moved) and a tet with a 0.97° dihedral angle
-    /// survived a step (1.00° off; the moves may halve a tet's quality). In a simulation
+    /// 17,580), but the full 10,000-step soak with a uniform h drifted 1.177e-3 (1.14e-3
+    /// off: the drift is the advection's, and the trajectory moved) and a tet with a 0.97°
+    /// dihedral angle survived a step (1.00° off; the moves may halve a tet's quality; stage
+    /// 5 now sweeps again for tets under the floor). In a simulation
     /// with solids ([`crate::step::Simulation`]'s remesh stage turns it off there even when
     /// asked for) the flat-stroke golden replay ran 29,280 steps instead of 484 and its
     /// tail broke into 1,163 segments: the move changes the movers' W without moving
