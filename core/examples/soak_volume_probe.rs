@@ -63,7 +63,6 @@ fn main() {
     let v0 = measured_volume(&mut c, 0.0).unwrap();
     // SURF=f: the surface length-scale rule with factor f, applied every step (FAST only).
     let surf: Option<f64> = std::env::var("SURF").ok().and_then(|s| s.parse().ok());
-    let h0 = c.particles.length_scale[0];
     let clock = std::time::Instant::now();
     // kind -> (count, signed sum, abs sum) of relative volume changes.
     let mut book: BTreeMap<&'static str, (usize, f64, f64)> = BTreeMap::new();
@@ -115,11 +114,8 @@ fn main() {
             t += dt;
             if let Some(f) = surf {
                 let rules = furrow_core::mesh::length_scale::LengthScaleRules {
-                    base: vec![h0],
-                    codim_factor: [1.0; 4],
-                    near_solid_distance: 0.0,
-                    near_solid_factor: 1.0,
                     surface_factor: f,
+                    ..furrow_core::verify::remesh_soak::soak_rules(cells)
                 };
                 let inc = furrow_core::complex::Incidence::new(&c);
                 rules.apply(&mut c, &inc, &[], t);

@@ -82,7 +82,7 @@ pub const SOAK_SURFACE_FACTOR: f64 = 0.7;
 /// The soak's length-scale rules for a ball of `cells` lattice cells across.
 pub fn soak_rules(cells: usize) -> LengthScaleRules {
     LengthScaleRules {
-        base: vec![crate::scene::spec::LATTICE_H * soak_cell(cells)],
+        base: vec![soak_length_scale(cells)],
         codim_factor: [1.0; 4],
         near_solid_distance: 0.0,
         near_solid_factor: 1.0,
@@ -93,23 +93,22 @@ pub fn soak_rules(cells: usize) -> LengthScaleRules {
 /// The soak ball's radius (m).
 const SOAK_RADIUS: f64 = 0.05;
 
-/// The lattice cell of a soak ball `cells` cells across (m).
-fn soak_cell(cells: usize) -> f64 {
-    2.0 * SOAK_RADIUS / cells as f64
+/// The base meshing length scale of a soak ball `cells` lattice cells across (m).
+fn soak_length_scale(cells: usize) -> f64 {
+    crate::scene::spec::LATTICE_H * (2.0 * SOAK_RADIUS / cells as f64)
 }
 
 /// The soak's start: a tet ball of radius 5 cm, `cells` lattice cells across, the reversible
 /// random flow of `seed` (period 200 steps) and the step Δt.
 pub fn soak_start(cells: usize, seed: u64) -> (Complex, SmoothField, f64) {
     let radius = SOAK_RADIUS;
-    let h = soak_cell(cells);
     let mut c = Complex::default();
     let attr = ShapeAttributes {
         material: 0,
         density: 1000.0,
         velocity: DVec3::ZERO,
         temperature: 0.0,
-        length_scale: crate::scene::spec::LATTICE_H * h,
+        length_scale: soak_length_scale(cells),
     };
     add_tet_ball(&mut c, DVec3::ZERO, radius, cells, attr);
     let period_steps = 200.0;
