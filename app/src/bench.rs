@@ -103,25 +103,26 @@ struct Report {
 /// final canvas rendered at 1024² by each renderer (median of REPEATS renders; the GPU row
 /// only where an adapter is found).
 fn replay_throughput(out: &mut Vec<ReplayRow>) -> Result<()> {
-    use crate::render::{CanvasRenderer, RenderRequest, RendererChoice};
-    use furrow_brushes::replay::{Replay, ReplayOptions, setup::PIGMENT_CHANNEL};
+    use furrow_brushes::replay::{Replay, ReplayOptions};
+    use furrow_brushes::session::PIGMENT_CHANNEL;
     use furrow_brushes::stroke::StrokeFile;
+    use furrow_shaders::renderer::{CanvasRenderer, RenderRequest, RendererChoice};
 
     let name = "<embedded demo>";
     let file = StrokeFile::parse(crate::replay::DEMO_STROKES, name)?;
     let mut replay = Replay::new(file, name, ReplayOptions::default())?;
     let end = replay.duration();
     let t0 = Instant::now();
-    replay.sim.evaluate_rheology()?;
+    replay.session.sim.evaluate_rheology()?;
     replay.advance_to(end)?;
     let seconds = t0.elapsed().as_secs_f64();
-    let steps = replay.sim.step_index;
+    let steps = replay.session.sim.step_index;
     out.push(ReplayRow {
         part: "simulation (demo, 0.5 mm)".into(),
         steps_per_second: Some(steps as f64 / seconds),
         steps: Some(steps),
         milliseconds: None,
-        size: format!("{} particles", replay.sim.complex.particles.len()),
+        size: format!("{} particles", replay.session.sim.complex.particles.len()),
         seconds,
     });
     for choice in [RendererChoice::Cpu, RendererChoice::Gpu] {
@@ -132,7 +133,7 @@ fn replay_throughput(out: &mut Vec<ReplayRow>) -> Result<()> {
             size: (1024, 1024),
             pigment_table: None,
             illuminant: "d65",
-            settings: furrow_core::render::ShadeSettings::default(),
+            settings: furrow_shaders::shade::ShadeSettings::default(),
             renderer: choice,
             channel: PIGMENT_CHANNEL,
             smoothing: 0.5 * replay.options.spacing,
@@ -144,14 +145,14 @@ fn replay_throughput(out: &mut Vec<ReplayRow>) -> Result<()> {
                 eprintln!("bench: no GPU row ({e})");
                 continue;
             }
-            Err(e) => return Err(e),
+            Err(e) => return Err(e.into()),
         };
         if choice == RendererChoice::Cpu {
             // The renderer-independent part of a render: raster + smoothing (CPU, rayon).
             let mut times = Vec::new();
             for _ in 0..REPEATS {
                 let t = Instant::now();
-                renderer.raster(&replay.sim.complex)?;
+                renderer.raster(&replay.session.sim.complex)?;
                 times.push(t.elapsed().as_secs_f64());
             }
             out.push(ReplayRow {
@@ -166,7 +167,7 @@ fn replay_throughput(out: &mut Vec<ReplayRow>) -> Result<()> {
         let mut times = Vec::new();
         for _ in 0..REPEATS {
             let t = Instant::now();
-            renderer.render(&replay.sim.complex)?;
+            renderer.render(&replay.session.sim.complex)?;
             times.push(t.elapsed().as_secs_f64());
         }
         let ms = 1e3 * median(times.clone());

@@ -11,7 +11,6 @@
 //! - `furrow bench [--json]`: work–precision tables, solver and stage timings.
 
 mod bench;
-mod render;
 mod replay;
 mod simulate;
 mod verify;
@@ -22,6 +21,29 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 /// furrow — a physically based painting simulator (codimensional non-Newtonian fluids).
+/// `--renderer`: which renderer shades the images.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum RendererArg {
+    /// A hardware GPU when one is found, else the CPU reference (a software adapter such
+    /// as lavapipe is no faster than it; said on stderr).
+    Auto,
+    /// The CPU reference (deterministic, bit-identical for any thread count).
+    Cpu,
+    /// The GPU (wgpu); an error when no adapter is found.
+    Gpu,
+}
+
+impl From<RendererArg> for furrow_shaders::renderer::RendererChoice {
+    fn from(a: RendererArg) -> Self {
+        use furrow_shaders::renderer::RendererChoice as C;
+        match a {
+            RendererArg::Auto => C::Auto,
+            RendererArg::Cpu => C::Cpu,
+            RendererArg::Gpu => C::Gpu,
+        }
+    }
+}
+
 #[derive(Parser)]
 #[command(name = "furrow", version, about, long_about = None)]
 struct Cli {
@@ -69,7 +91,7 @@ enum Command {
         scale: Option<f64>,
         /// Which renderer shades the images.
         #[arg(long, value_enum, default_value = "auto")]
-        renderer: render::RendererChoice,
+        renderer: RendererArg,
         /// Illuminant of the pigment shading: d65, d50, a or e.
         #[arg(long, default_value = "d65")]
         illuminant: String,
@@ -140,7 +162,23 @@ enum Command {
     },
 }
 
+/// Keeps Mesa's Vulkan device-selection layer quiet on a machine with no display. The
+/// layer (an implicit layer of Mesa's Vulkan drivers, lavapipe included) looks for a
+/// Wayland display to pick the GPU that drives it, and without `XDG_RUNTIME_DIR` libwayland
+/// prints `error: XDG_RUNTIME_DIR is invalid or not set in the environment.` for every
+/// adapter request — though nothing is wrong, and there is no display to pick a GPU for.
+/// The Vulkan loader skips the layer when `NODEVICE_SELECT=1`.
+fn quiet_headless_vulkan() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none()
+        && std::env::var_os("NODEVICE_SELECT").is_none()
+    {
+        // SAFETY: called first thing in `main`, before any other thread exists.
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
+    }
+}
+
 fn main() -> ExitCode {
+    quiet_headless_vulkan();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate {
@@ -190,7 +228,7 @@ fn main() -> ExitCode {
                 width,
                 height,
                 scale,
-                renderer,
+                renderer: renderer.into(),
                 illuminant: &illuminant,
                 sixteen: png16,
                 pigment_table: pigments.as_deref(),

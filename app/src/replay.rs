@@ -9,15 +9,15 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use furrow_brushes::replay::setup::PIGMENT_CHANNEL;
 use furrow_brushes::replay::{self, Replay, ReplayOptions, output};
-use furrow_core::render::ShadeSettings;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use furrow_brushes::session::PIGMENT_CHANNEL;
+use furrow_shaders::shade::ShadeSettings;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 
-use crate::render::{self, CanvasRenderer, RenderRequest, RendererChoice};
 use furrow_brushes::stroke::StrokeFile;
 use furrow_core::output::lineage::lineage_json;
 use furrow_core::output::{write_atomic, write_vtk};
+use furrow_shaders::renderer::{self as render, CanvasRenderer, RenderRequest, RendererChoice};
 
 /// The stroke file compiled into the binary (`assets/strokes/demo.json`).
 pub const DEMO_STROKES: &str = include_str!("../../assets/strokes/demo.json");
@@ -60,18 +60,60 @@ pub struct ReplayArgs<'a> {
     pub smoothing: Option<f64>,
 }
 
-/// The progress bar on stderr: simulated time (µs) against the replay's end, with steps and
-/// an ETA; hidden with `--quiet` (and by indicatif when stderr is not a terminal).
+/// The progress bar on stderr: simulated time (µs) against the replay's end, with steps, the
+/// simulation's speed and the time left; hidden with `--quiet` (and by indicatif when
+/// stderr is not a terminal).
+///
+/// The time left is the simulated time still to run over the mean simulated seconds per
+/// wall second since the start, so it changes as slowly as the replay's speed does (a
+/// rate over the last few updates swung from minutes to years when Δt dipped for a few
+/// steps).
 fn progress_bar(end: f64, quiet: bool) -> ProgressBar {
     if quiet {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::with_draw_target(Some((end * 1e6) as u64), ProgressDrawTarget::stderr());
+    let rate = |st: &ProgressState| {
+        let wall = st.elapsed().as_secs_f64();
+        (wall > 0.0 && st.pos() > 0).then(|| st.pos() as f64 * 1e-6 / wall)
+    };
     bar.set_style(
-        ProgressStyle::with_template("{bar:32} {prefix}  {msg}  ETA {eta}")
-            .expect("a valid template"),
+        ProgressStyle::with_template("{bar:32} {prefix}  {msg}  {speed}  {left}")
+            .expect("a valid template")
+            .with_key(
+                "speed",
+                move |st: &ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = match rate(st) {
+                        Some(r) => write!(w, "{r:.3} sim-s/s"),
+                        None => write!(w, "—"),
+                    };
+                },
+            )
+            .with_key(
+                "left",
+                move |st: &ProgressState, w: &mut dyn std::fmt::Write| {
+                    let left = st.len().unwrap_or(0).saturating_sub(st.pos()) as f64 * 1e-6;
+                    let _ = match rate(st) {
+                        Some(r) => write!(w, "{} left", duration_text(left / r)),
+                        None => write!(w, "time left: measuring"),
+                    };
+                },
+            ),
     );
     bar
+}
+
+/// `42 s`, `3 min 20 s`, `2 h 05 min`, `more than 99 h`.
+fn duration_text(seconds: f64) -> String {
+    if !(seconds < 99.0 * 3600.0) {
+        return "more than 99 h".to_string();
+    }
+    let s = seconds.round() as u64;
+    match s {
+        0..60 => format!("{s} s"),
+        60..3600 => format!("{} min {:02} s", s / 60, s % 60),
+        _ => format!("{} h {:02} min", s / 3600, (s % 3600) / 60),
+    }
 }
 
 /// Runs the replay.
@@ -152,7 +194,7 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
     let interval = replay.file.simulation.frame_interval;
     let n_frames = (end / interval - 1e-9).ceil().max(0.0) as usize;
     let mut lines = String::new();
-    let mut previous_particles = replay.sim.complex.particles.len();
+    let mut previous_particles = replay.session.sim.complex.particles.len();
     let mut emit = |replay: &mut Replay, frame: usize| -> Result<output::ReplayStats> {
         let stats = output::collect(replay, frame)?;
         if let Some(out) = out {
@@ -163,13 +205,13 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
                 .with_context(|| format!("cannot write {}", sp.display()))?;
             if args.frames {
                 let p = out.join(format!("frame_{frame:05}.vtk"));
-                write_vtk(&replay.sim, &p)
+                write_vtk(&replay.session.sim, &p)
                     .with_context(|| format!("cannot write {}", p.display()))?;
                 let p = out.join(format!("fibers_{frame:05}.vtk"));
                 output::write_fibers(replay, &p)
                     .with_context(|| format!("cannot write {}", p.display()))?;
             }
-            let lineage = replay.sim.take_lineage();
+            let lineage = replay.session.sim.take_lineage();
             if frame > 0 {
                 let p = out.join(format!("parents_{frame:05}.json"));
                 let text = lineage_json(frame, previous_particles, &lineage);
@@ -177,12 +219,12 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
                     .with_context(|| format!("cannot write {}", p.display()))?;
             }
         } else {
-            replay.sim.take_lineage();
+            replay.session.sim.take_lineage();
         }
-        previous_particles = replay.sim.complex.particles.len();
+        previous_particles = replay.session.sim.complex.particles.len();
         Ok(stats)
     };
-    replay.sim.evaluate_rheology()?;
+    replay.session.sim.evaluate_rheology()?;
     let mut last = emit(&mut replay, 0)?;
     let bar = progress_bar(end, args.quiet);
     bar.println(format!(
@@ -200,7 +242,7 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
         if let (Some(dir), Some(r)) = (args.png_frames, renderer.as_mut())
             && frame.is_multiple_of(args.every)
         {
-            let image = r.render(&replay.sim.complex)?;
+            let image = r.render(&replay.session.sim.complex)?;
             render::write_png(
                 &dir.join(format!("frame_{frame:05}.png")),
                 &image,
@@ -226,7 +268,7 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
     }
     bar.finish_and_clear();
     if let (Some(path), Some(r)) = (args.image, renderer.as_mut()) {
-        let image = r.render(&replay.sim.complex)?;
+        let image = r.render(&replay.session.sim.complex)?;
         render::write_png(path, &image, args.sixteen)?;
         let (on, off) = r.last_volume;
         if !args.quiet {

@@ -66,7 +66,7 @@ pub fn run(
     let first = emit(&mut sim, 0)?;
     if !quiet {
         eprintln!(
-            "furrow: {} — {} particles, {} tets, {} triangles, {} segments; stages: {:?}",
+            "furrow: {} — {} particles, {} tets, {} triangles, {} segments; stages: {}",
             scene.file, first.particles, first.tets, first.triangles, first.segments, sim.plan
         );
     }

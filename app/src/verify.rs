@@ -3,29 +3,11 @@
 use std::process::ExitCode;
 
 use anyhow::Result;
-use furrow_core::verify::{self, Case, CaseResult};
+use furrow_core::verify::CaseResult;
 
-/// Every case: the simulator's (furrow-core) then the brushes' (furrow-brushes).
-fn all_cases() -> Vec<&'static Case> {
-    verify::CASES
-        .iter()
-        .chain(furrow_brushes::verify::CASES)
-        .collect()
-}
-
-/// Runs the named case (or all).
+/// Runs the named case of the registry (or all).
 fn run_cases(case: Option<&str>, quick: bool) -> Result<Vec<CaseResult>> {
-    let cases = all_cases();
-    match case {
-        None => Ok(cases.iter().flat_map(|c| (c.run)(quick)).collect()),
-        Some(n) => match cases.iter().find(|c| c.name == n) {
-            Some(c) => Ok((c.run)(quick)),
-            None => anyhow::bail!(
-                "unknown case '{n}'; known cases: {}",
-                cases.iter().map(|c| c.name).collect::<Vec<_>>().join(", ")
-            ),
-        },
-    }
+    furrow_brushes::verify::run(case, quick).map_err(anyhow::Error::msg)
 }
 
 /// Runs the cases; exit code 1 if any fails.

@@ -14,11 +14,13 @@
 //!   springs), its semi-implicit step and canvas contact.
 //! - [`brush`]: presets (`assets/brushes/*.toml`), root layouts per ferrule shape, a brush
 //!   stepping its fibers to a ferrule pose.
-//! - [`replay`]: a stroke file replayed into paint: driver → fibers → capsules → paint step.
+//! - [`session`]: a painting session — the paint, the brush in the hand, one Δt per step.
+//! - [`replay`]: a stroke file replayed into a session: driver → fibers → capsules → paint step.
 //! - [`verify`]: the brush cases of `furrow verify`.
 pub mod brush;
 pub mod driver;
 pub mod fiber;
 pub mod replay;
+pub mod session;
 pub mod stroke;
 pub mod verify;

@@ -34,7 +34,7 @@ fn run(threads: usize) -> (Vec<u64>, Vec<u64>, usize) {
         let file = StrokeFile::parse(FILE, "determinism.json").unwrap();
         let mut r = Replay::new(file, "determinism.json", ReplayOptions::default()).unwrap();
         r.advance_to(0.03).unwrap();
-        let p = &r.sim.complex.particles;
+        let p = &r.session.sim.complex.particles;
         let paint: Vec<u64> =
             p.x.iter()
                 .chain(&p.v)
@@ -47,6 +47,7 @@ fn run(threads: usize) -> (Vec<u64>, Vec<u64>, usize) {
                 )
                 .collect();
         let fibers: Vec<u64> = r
+            .session
             .brush
             .1
             .fibers()
@@ -54,7 +55,7 @@ fn run(threads: usize) -> (Vec<u64>, Vec<u64>, usize) {
             .flat_map(|f| f.x.iter().chain(&f.v))
             .flat_map(|x| x.to_array().map(f64::to_bits))
             .collect();
-        let touched = r.brush_stats.paint_touched;
+        let touched = r.session.brush_stats.paint_touched;
         (paint, fibers, touched)
     })
 }

@@ -5,16 +5,15 @@
 //! with per-particle thickness; Carreau–Yasuda and Bingham viscosity, temperature; one
 //! codimensional Poisson machinery for pressure, viscosity and heat.
 //!
-//! core knows nothing of brushes, windows or GPUs. Units are SI throughout; viscosity is
+//! core knows nothing of brushes, windows, GPUs or pixels. Units are SI throughout; viscosity is
 //! dynamic (Pa·s).
 //!
 //! Map: [`complex`] (particles, elements, DOFs, control volumes), [`ops`] (G, G_N,
 //! transfers, assembly), [`solve`] (PCG, preconditioners, direct Cholesky), [`rheology`]
 //! (viscosity laws, presets), [`contact`] (kinematic solids, friction), [`step`] (the time
-//! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`pigment`]
-//! (Kubelka–Munk pigments and colour), [`raster`] (paint height and pigment per canvas
-//! pixel), [`render`] (the CPU reference canvas renderer of `docs/rendering.md`), [`verify`]
-//! (closed-form verification cases).
+//! step as stages), [`scene`] (scene files), [`output`] (VTK frames, statistics), [`verify`]
+//! (closed-form verification cases). Pigments, the canvas raster and shading live in the
+//! canvas library, furrow-shaders.
 //!
 //! ```
 //! use furrow_core::scene::{spec::DEMO_SCENE, Scene};
@@ -45,9 +44,6 @@ pub mod immersed;
 pub mod mesh;
 pub mod ops;
 pub mod output;
-pub mod pigment;
-pub mod raster;
-pub mod render;
 pub mod rheology;
 pub mod scene;
 pub mod solve;

@@ -1,7 +1,7 @@
 //! `[remesh] metric`: a block of flat cells meshed in its own metric gets the length scale
 //! of its cells there and starts within every remeshing threshold.
 
-use furrow_core::mesh::{RemeshReport, remesh};
+use furrow_core::mesh::{RemeshReport, Surroundings, remesh};
 use furrow_core::scene::Scene;
 
 fn scene(metric: &str) -> String {
@@ -36,7 +36,7 @@ fn a_flat_block_takes_its_length_scale_from_the_metric() {
         assert!((h - 1.3 * 0.1).abs() < 1e-12, "length scale {h}");
     }
     let settings = sim.settings.remesh.expect("remeshing on");
-    let (_, _, report) = remesh(sim.complex.clone(), &settings);
+    let (_, _, report) = remesh(sim.complex.clone(), &settings, Surroundings::Free);
     assert_eq!(report, RemeshReport::default(), "{report:?}");
 
     // Isotropic, the length scale is the shortest side, 0.025 m: the 0.1 m edges split.
@@ -45,7 +45,11 @@ fn a_flat_block_takes_its_length_scale_from_the_metric() {
     for &h in &sim.complex.particles.length_scale {
         assert!((h - 1.3 * 0.025).abs() < 1e-12, "length scale {h}");
     }
-    let (_, _, report) = remesh(sim.complex.clone(), &sim.settings.remesh.expect("on"));
+    let (_, _, report) = remesh(
+        sim.complex.clone(),
+        &sim.settings.remesh.expect("on"),
+        Surroundings::Free,
+    );
     assert!(report.splits > 0, "{report:?}");
 }
 

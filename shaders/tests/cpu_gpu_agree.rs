@@ -6,10 +6,10 @@
 //! These tests need a GPU adapter; lavapipe (software Vulkan) is enough:
 //! `apt-get install mesa-vulkan-drivers libvulkan1`. Without one they fail, never skip.
 
-use furrow_core::render::{
+use furrow_shaders::gpu::{GpuCanvasInputs, GpuCanvasParams, GpuCanvasRenderer};
+use furrow_shaders::shade::{
     HeightField, LinearImage, ShadeSettings, SpectralInputs, encode, shade_cpu,
 };
-use furrow_shaders::canvas::{GpuCanvasInputs, GpuCanvasParams, GpuCanvasRenderer};
 
 const BANDS: usize = 36;
 
@@ -173,7 +173,7 @@ impl Scene {
     }
 }
 
-/// The mapping the app makes: core's f64 inputs to the shader crate's f32 ones.
+/// The f32 layout under [`GpuCanvasRenderer::shade`], for the tests that edit it.
 struct GpuData {
     params: GpuCanvasParams,
     height: Vec<f32>,
@@ -190,25 +190,7 @@ fn f32s(v: &[f64]) -> Vec<f32> {
 
 fn gpu_data(f: &HeightField, sp: &SpectralInputs, st: &ShadeSettings) -> GpuData {
     GpuData {
-        params: GpuCanvasParams {
-            cols: f.cols as u32,
-            rows: f.rows as u32,
-            pigments: sp.pigments() as u32,
-            bands: sp.bands as u32,
-            dx: f.dx as f32,
-            dy: f.dy as f32,
-            origin: f.origin,
-            light: st.light.map(|v| v as f32),
-            ambient: st.ambient as f32,
-            wetness: st.wetness as f32,
-            k1: st.k1 as f32,
-            k2: st.k2 as f32,
-            coverage_height: st.coverage_height as f32,
-            specular_strength: st.specular_strength as f32,
-            specular_exponent: st.specular_exponent as f32,
-            weave_period: st.weave_period as f32,
-            weave_amplitude: st.weave_amplitude as f32,
-        },
+        params: GpuCanvasParams::new(f, sp, st),
         height: f32s(f.height),
         pigment: f32s(f.pigment),
         k: f32s(&sp.k),
@@ -291,8 +273,8 @@ fn gpu_agrees_with_cpu_reference_under_flip() {
     let mut failures = Vec::new();
     for (name, st) in cases() {
         let cpu = shade_cpu(&sc.field(), &sp, &st).expect("valid inputs");
-        let data = gpu_data(&sc.field(), &sp, &st);
-        let out = gpu.render(&data.inputs()).expect("GPU render");
+        // The renderers' common entry: the same field, spectra and settings as the CPU's.
+        let out = gpu.shade(&sc.field(), &sp, &st).expect("GPU render");
         let a = compare(&cpu, &out);
         eprintln!(
             "{name:10} FLIP mean {:.6} max {:.6}  linear max |Δ| {:.3e}",

@@ -464,7 +464,7 @@ pub struct Vtk {
     pub point_scalars: Vec<(String, Vec<f64>)>,
     /// `VECTORS velocity`.
     pub velocity: Vec<[f64; 3]>,
-    /// `COLOR_SCALARS codimension_color` (one RGB per cell).
+    /// `SCALARS codimension_color float 3` (one RGB per cell).
     pub cell_colors: Vec<[f64; 3]>,
 }
 
@@ -610,15 +610,38 @@ pub fn parse_vtk(text: &str, name: &str) -> Vtk {
             }
             Some("SCALARS") => {
                 let field = w.get(1).unwrap_or(&"").to_string();
+                let components: usize = w.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
                 let (_, lut) = lines.next().expect("LOOKUP_TABLE");
                 assert!(lut.starts_with("LOOKUP_TABLE"), "{name} line {}", k + 1);
                 let len = if in_point_data { n } else { m };
                 let mut vals = Vec::with_capacity(len);
-                for _ in 0..len {
+                for c in 0..len {
                     let (k1, l) = lines
                         .next()
                         .unwrap_or_else(|| panic!("{name}: {field} ends early"));
-                    vals.push(floats(l, k1 + 1, 1)[0]);
+                    let v = floats(l, k1 + 1, components);
+                    if field == "codimension_color" {
+                        assert!(
+                            !in_point_data,
+                            "{name} line {k}: cell colours in POINT_DATA"
+                        );
+                        // Green tets, blue triangles, red segments, white droplets.
+                        let expect = match vtk.cell_types[c] {
+                            10 => [0.0, 1.0, 0.0],
+                            5 => [0.0, 0.0, 1.0],
+                            3 => [1.0, 0.0, 0.0],
+                            _ => [1.0, 1.0, 1.0],
+                        };
+                        assert_eq!(
+                            [v[0], v[1], v[2]],
+                            expect,
+                            "{name} line {}: colour of cell {c}",
+                            k1 + 1
+                        );
+                        vtk.cell_colors.push([v[0], v[1], v[2]]);
+                    } else {
+                        vals.push(v[0]);
+                    }
                 }
                 if in_point_data {
                     vtk.point_scalars.push((field, vals));
@@ -634,32 +657,6 @@ pub fn parse_vtk(text: &str, name: &str) -> Vtk {
                     if w.get(1) == Some(&"velocity") {
                         vtk.velocity.push([v[0], v[1], v[2]]);
                     }
-                }
-            }
-            Some("COLOR_SCALARS") => {
-                assert!(
-                    !in_point_data,
-                    "{name} line {k}: cell colours after POINT_DATA"
-                );
-                for c in 0..m {
-                    let (k1, l) = lines
-                        .next()
-                        .unwrap_or_else(|| panic!("{name}: COLOR_SCALARS end early"));
-                    let v = floats(l, k1 + 1, 3);
-                    // Green tets, blue triangles, red segments, white droplets.
-                    let expect = match vtk.cell_types[c] {
-                        10 => [0.0, 1.0, 0.0],
-                        5 => [0.0, 0.0, 1.0],
-                        3 => [1.0, 0.0, 0.0],
-                        _ => [1.0, 1.0, 1.0],
-                    };
-                    assert_eq!(
-                        [v[0], v[1], v[2]],
-                        expect,
-                        "{name} line {}: colour of cell {c}",
-                        k1 + 1
-                    );
-                    vtk.cell_colors.push([v[0], v[1], v[2]]);
                 }
             }
             None => {}

@@ -311,6 +311,22 @@ fn other_invalid_values() {
     assert!(failures.is_empty(), "\n{}", failures.join("\n\n"));
 }
 
+/// Regression: absurd finite coordinates passed validation, and the run failed in its first
+/// solve after frame 0 had been written.
+#[test]
+fn absurd_finite_coordinates_are_named_before_anything_is_written() {
+    rejects(
+        "absurd_center",
+        &GOOD.replace("center = [0.0, 0.0, 0.01]", "center = [1e308, 0.0, 0.01]"),
+        &["shapes[0].center[0]", "out of range"],
+    );
+    rejects(
+        "absurd_radius",
+        &GOOD.replace("radius = 0.004", "radius = 1e300"),
+        &["shapes[0].radius", "out of range"],
+    );
+}
+
 #[test]
 fn no_shapes() {
     let end = GOOD.find("[[shapes]]").unwrap();

@@ -10,10 +10,11 @@
 
 use furrow_tests::{TempDir, furrow_in, parse_vtk, read_stats, workspace_root};
 
-/// Centroid x (m) of each pigment channel, weighted by concentration.
+/// Centroid x (m) of each pigment channel, weighted by concentration; the VTK arrays are
+/// named after the file's pigments.
 fn pigment_centroids_x(vtk: &furrow_tests::Vtk) -> [f64; 2] {
-    [0, 1].map(|k| {
-        let c = vtk.scalar(&format!("pigment_{k}"));
+    ["ultramarine", "cadmium_yellow"].map(|name| {
+        let c = vtk.scalar(&format!("pigment_{name}"));
         let w: f64 = c.iter().sum();
         c.iter()
             .zip(&vtk.points)

@@ -53,6 +53,13 @@ fn rejects(test: &str, text: &str, needles: &[&str]) {
     run.assert_failure();
     run.assert_stderr_contains(&["strokes.json"]);
     run.assert_stderr_contains(needles);
+    // Regression: the message was printed twice (`X: X`), once as the error and once as
+    // its source.
+    assert_eq!(
+        run.stderr.matches("strokes.json:").count(),
+        1,
+        "the fault is told once: {run}"
+    );
     assert!(!out.exists(), "a rejected file created --out: {run}");
     assert!(!stats.exists(), "a rejected file wrote --stats: {run}");
     assert_eq!(
@@ -91,7 +98,28 @@ fn the_base_file_replays_and_writes_frames_fibers_and_stats() {
     let lines = std::fs::read_to_string(out.join("stats.jsonl")).unwrap();
     assert_eq!(lines.lines().count(), 3, "frames at 0, 0.01, 0.02 s");
     let fibers = std::fs::read_to_string(out.join("fibers_00002.vtk")).unwrap();
-    assert!(fibers.contains("LINES 12 "), "12 fibers as polylines");
+    // An unstructured grid of line cells (meshio reads no polydata), each cell naming its
+    // fiber: 12 fibers.
+    assert!(fibers.contains("DATASET UNSTRUCTURED_GRID"), "{fibers}");
+    let ids: std::collections::BTreeSet<&str> = fibers
+        .split("SCALARS fiber int 1\nLOOKUP_TABLE default\n")
+        .nth(1)
+        .and_then(|rest| rest.split("POINT_DATA").next())
+        .expect("a fiber array")
+        .lines()
+        .collect();
+    assert_eq!(ids.len(), 12, "12 fibers: {ids:?}");
+}
+
+/// Regression: a sample at x = 1e308 passed validation and failed only after files were
+/// written to `--out`.
+#[test]
+fn an_absurd_coordinate_is_named_and_nothing_is_written() {
+    rejects(
+        "absurd_coordinate",
+        &GOOD.replace(r#""x": 0.007"#, r#""x": 1e308"#),
+        &["events[1].samples[1].x", "out of range"],
+    );
 }
 
 #[test]

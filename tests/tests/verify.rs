@@ -2,23 +2,6 @@
 
 use furrow_tests::{TempDir, dir_entries, furrow_in};
 
-/// Every case `furrow verify` knows (core/src/verify/mod.rs, `CASES`).
-const KNOWN: &[&str] = &[
-    "heat-tet",
-    "heat-sheet",
-    "heat-filament",
-    "trouton-filament",
-    "trouton-sheet",
-    "film-newtonian",
-    "film-carreau",
-    "film-bingham",
-    "film-slip",
-    "rest",
-    "huppert",
-    "huppert-remeshed",
-    "conservation",
-];
-
 #[test]
 fn quick_json_rest_case() {
     let tmp = TempDir::new("quick_json_rest_case");
@@ -77,6 +60,12 @@ fn unknown_case_lists_the_known_ones() {
     let run = furrow_in(tmp.path(), &["verify", "--case", "no-such-case"], &[]);
     run.assert_failure();
     run.assert_stderr_contains(&["no-such-case"]);
-    run.assert_stderr_contains(KNOWN);
+    let known: Vec<&str> = furrow_brushes::verify::registry().map(|c| c.name).collect();
+    assert!(
+        known.len() >= 20,
+        "the registry lists {} cases",
+        known.len()
+    );
+    run.assert_stderr_contains(&known);
     assert!(run.stdout.is_empty(), "{run}");
 }

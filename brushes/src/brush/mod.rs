@@ -64,12 +64,12 @@ pub enum BrushError {
     #[error(transparent)]
     Preset(#[from] PresetError),
     /// A fiber went numerically wrong.
-    #[error("brush fiber {fiber}: {source}")]
+    #[error("brush fiber {fiber}: {cause}")]
     Fiber {
         /// Fiber index.
         fiber: usize,
         /// What went wrong, naming the particle.
-        source: FiberError,
+        cause: FiberError,
     },
     /// The time step is not positive and finite.
     #[error("time step {0} s must be positive and finite")]
@@ -203,7 +203,7 @@ impl Brush {
         self.pose = target;
         let mut report = BrushStepReport::default();
         for (i, o) in outcomes.into_iter().enumerate() {
-            let (s, c) = o.map_err(|source| BrushError::Fiber { fiber: i, source })?;
+            let (s, c) = o.map_err(|cause| BrushError::Fiber { fiber: i, cause })?;
             report.contacts += c.contacts;
             report.fibers_in_contact += usize::from(c.contacts > 0);
             report.max_penetration = report.max_penetration.max(c.max_penetration);

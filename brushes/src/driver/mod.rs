@@ -119,7 +119,7 @@ impl DriverGeometry {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DriverError {
     /// The stroke file does not validate.
-    #[error("{0}")]
+    #[error(transparent)]
     File(#[from] StrokeError),
     /// The file has no brushes.
     #[error("the stroke file has no brushes, so there is no brush to drive")]

@@ -1,10 +1,10 @@
-//! Canvas contact of a fiber (BRIEF §7 and §10.1): the canvas is the plane z = 0 with normal
+//! Canvas contact of a fiber (docs/method.md §9): the canvas is the plane z = 0 with normal
 //! +z; a particle of radius r touches it when z ≤ r. Clamped particles follow the ferrule and
 //! are left alone (the stroke driver keeps the ferrule above the canvas). Fiber–fiber
-//! collisions are not modelled (BRIEF §10.1: "can be skipped at first").
+//! collisions are not modelled.
 //!
 //! # Inside the step (a deviation from a pure post-step push-out)
-//! BRIEF §10.1 resolves contact after the step. Pushing only the penetrating particle back
+//! The usual treatment resolves contact after the step. Pushing only the penetrating particle back
 //! up compresses its segment by the whole penetration of the step (a bristle pressed at
 //! 0.25 m/s with Δt = 1 ms: 0.25 mm of a 1.1 mm segment, 20 % strain, every step), which the
 //! next step has to undo: a stiff, energy-pumping artefact (measured: pressed presets stored
@@ -38,7 +38,7 @@
 //!
 //! # Safety net
 //! [`resolve_canvas`] then pushes every particle still below z = r (by F/κ) out to z = r with
-//! Bridson's friction response on its velocity: the post-step treatment of BRIEF §10.1.
+//! Bridson's friction response on its velocity: the usual post-step treatment.
 
 use glam::DVec3;
 

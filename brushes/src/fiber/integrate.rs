@@ -1,5 +1,5 @@
 //! The semi-implicit fiber step: a θ-scheme on linearised forces, after Selle, Lentine and
-//! Fedkiw 2008 (semi-implicit springs with frozen directions; BRIEF §10.1), so stiff
+//! Fedkiw 2008 (semi-implicit springs with frozen directions; docs/method.md §9), so stiff
 //! bristles take the fluid's Δt (1e-4 – 1e-3 s) without blowing up.
 //!
 //! # Derivation
@@ -26,7 +26,7 @@
 //! is symmetric positive definite for any Δt, and one banded LDLᵀ solve per fiber
 //! ([`super::banded`]) gives Selle's linearly implicit step ([`Integrator::SEMI_IMPLICIT`]).
 //!
-//! * θ = 1: backward Euler (BRIEF §10.1's integrator), first order, L-stable: unresolved
+//! * θ = 1: backward Euler, first order, L-stable: unresolved
 //!   stiff modes are damped rather than amplified. The brush default.
 //! * θ = ½: the implicit midpoint rule (trapezoidal on the linearisation), second order and,
 //!   for a linear undamped system, exactly energy conserving (checked by `fiber-energy`).
@@ -102,7 +102,7 @@ impl Integrator {
         iterations: 12,
         tolerance: 1e-11,
     };
-    /// Selle's linearly implicit backward Euler: one solve, frozen directions (BRIEF §10.1).
+    /// Selle's linearly implicit backward Euler: one solve, frozen directions (docs/method.md §9).
     pub const SEMI_IMPLICIT: Integrator = Integrator {
         theta: 1.0,
         tangent: Tangent::FrozenDirection,

@@ -1,4 +1,4 @@
-//! Mass-spring brush fibers (paper §7; Selle, Lentine, Fedkiw 2008; BRIEF §10.1).
+//! Mass-spring brush fibers (paper §7; Selle, Lentine, Fedkiw 2008; docs/method.md §9).
 //!
 //! A fiber is a chain of particles with axial edge springs and a bending spring on the
 //! discrete curvature ([`springs`]), stepped by a semi-implicit θ-scheme with its two root

@@ -1,36 +1,21 @@
-//! Headless replay of a stroke file (DESIGN "data flow of the main job"): the driver gives
-//! the handle pose at each simulation time, the brush's fibers step to it, their capsules
-//! act on the paint through core's coupling interface, and the paint steps; paint events
-//! place paint on the canvas at their times. Nothing reads a clock: the same file and
-//! options give the same bits.
-//!
-//! One step, from time t to t + Δt:
-//! 1. Δt = min(the paint's CFL step, the brush's CFL step, `max_dt`, the next frame time − t)
-//!    (a fixed `simulation.dt` replaces the first three);
-//! 2. the brush in the hand steps to the driver's pose at t + Δt (fibers, canvas contact);
-//! 3. its fiber segments become the step's capsules, and the paint steps (IB forces,
-//!    target divergence, volume diffusion among its stages);
-//! 4. the timeline's events in [t, t + Δt) happen: paint is placed, the brush is loaded or
-//!    changed.
-//!
-//! **A loaded brush.** The coupling is one way (paper §11 leaves two-way coupling to future
-//! work), so fibers cannot hold paint. A `load_brush` (or `reload`) therefore deposits its
-//! volume as a glob (a half ball of that volume) on the canvas under the tips where that
-//! brush's next stroke touches down, at that moment — what a loaded brush does on its first
-//! touch — and the stroke then drags it.
+//! Headless replay of a stroke file (the main job): a thin driver of a painting
+//! [`Session`]. The file's driver gives the handle pose at each simulation time, the
+//! session steps brush and paint by one Δt, and the timeline's events in [t, t + Δt) happen
+//! after the step: paint is placed, the brush is loaded or changed, a loaded brush touches
+//! down. Nothing reads a clock: the same file and options give the same bits.
 
 pub mod output;
-pub mod paint;
-pub mod setup;
 
 use std::path::{Path, PathBuf};
 
-use furrow_core::step::{Simulation, StepError};
 use glam::DVec3;
 
-use crate::brush::{Brush, BrushError, BrushPreset, FerrulePose, PresetError};
-use crate::driver::{BrushDriver, DriverError, DriverGeometry};
-use crate::stroke::{Action, Event, LoadBrush, StrokeError, StrokeFile};
+use crate::brush::BrushPreset;
+use crate::driver::{BrushDriver, DriverGeometry};
+use crate::session::{self, Clock, PaintSupply, Session};
+use crate::stroke::{Action, Event, StrokeFile};
+
+pub use crate::session::{BrushStats, SessionError as ReplayError};
 
 /// Options of a replay that are not in the stroke file (resolution and coupling).
 #[derive(Clone, Debug, PartialEq)]
@@ -67,38 +52,6 @@ impl Default for ReplayOptions {
     }
 }
 
-/// Why a replay could not be set up or could not go on.
-#[derive(Debug, thiserror::Error)]
-pub enum ReplayError {
-    /// The stroke file is invalid.
-    #[error("{0}")]
-    File(#[from] StrokeError),
-    /// A brush preset or override is invalid (the message names `brushes[k]...`).
-    #[error("{file}: {path}{source}")]
-    Preset {
-        file: String,
-        /// `brushes[k].preset: ` for an unknown preset; empty when the error names its key.
-        path: String,
-        source: PresetError,
-    },
-    /// The driver refused the brush geometry.
-    #[error("{0}")]
-    Driver(#[from] DriverError),
-    /// The simulator could not be set up (materials, paint shapes).
-    #[error("{0}")]
-    Setup(String),
-    /// A paint step failed (names the step and stage).
-    #[error("paint: {0}")]
-    Step(#[from] StepError),
-    /// A brush step failed.
-    #[error("brush '{brush}' at t = {time:.6} s: {source}")]
-    Brush {
-        brush: String,
-        time: f64,
-        source: BrushError,
-    },
-}
-
 /// A replay in progress.
 pub struct Replay {
     /// The stroke file.
@@ -107,44 +60,12 @@ pub struct Replay {
     pub file_name: String,
     /// Options.
     pub options: ReplayOptions,
-    /// The paint.
-    pub sim: Simulation,
-    /// The resolved preset of each brush of the file.
-    pub presets: Vec<BrushPreset>,
-    /// The brush in the hand (index into `file.brushes`) and its fibers.
-    pub brush: (usize, Brush),
+    /// The painting session the file drives.
+    pub session: Session,
     /// The handle's poses.
     pub driver: BrushDriver,
-    /// Pending loads per brush (deposited at that brush's next stroke start).
-    pending_load: Vec<Option<LoadBrush>>,
     /// Timeline entries applied so far.
     applied: usize,
-    /// Brush steps taken and the sum of their report figures.
-    pub brush_stats: BrushStats,
-}
-
-/// Brush figures accumulated over the replay.
-#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
-pub struct BrushStats {
-    /// Steps.
-    pub steps: u64,
-    /// Largest fiber particle speed seen (m/s).
-    pub max_speed: f64,
-    /// Largest canvas penetration seen (m).
-    pub max_penetration: f64,
-    /// Fibers touching the canvas after the last step.
-    pub fibers_in_contact: usize,
-    /// Paint particles touched by fibers in the last step.
-    pub paint_touched: usize,
-    /// Paint volume placed (m³).
-    pub placed_volume: f64,
-}
-
-fn ferrule(pose: &crate::driver::HandlePose) -> FerrulePose {
-    FerrulePose {
-        position: pose.position,
-        orientation: pose.orientation,
-    }
 }
 
 impl Replay {
@@ -164,16 +85,16 @@ impl Replay {
         let mut presets = Vec::new();
         for (k, b) in file.brushes.iter().enumerate() {
             let preset = BrushPreset::named(&b.preset)
-                .map_err(|source| ReplayError::Preset {
+                .map_err(|cause| ReplayError::Preset {
                     file: file_name.to_string(),
                     path: format!("brushes[{k}].preset: "),
-                    source,
+                    cause,
                 })?
                 .with_overrides(&b.overrides, &StrokeFile::overrides_path(k))
-                .map_err(|source| ReplayError::Preset {
+                .map_err(|cause| ReplayError::Preset {
                     file: file_name.to_string(),
                     path: String::new(),
-                    source,
+                    cause,
                 })?;
             presets.push(preset);
         }
@@ -182,30 +103,41 @@ impl Replay {
             .map(|p| DriverGeometry::new(p.fibers.length, p.max_press_depth))
             .collect();
         let driver = BrushDriver::with_geometries(&file, geometries)?;
-        let sim = setup::build_simulation(&file, file_name, &options)?;
+        let mut sim = session::setup::build_simulation(&file, file_name, &options)?;
+        sim.track_lineage = true;
         let pose = driver.pose(0.0);
-        let first = pose.active_brush;
-        let brush =
-            Brush::new(&presets[first], ferrule(&pose)).map_err(|source| ReplayError::Brush {
-                brush: file.brushes[first].id.clone(),
-                time: 0.0,
-                source,
-            })?;
-        let n = file.brushes.len();
+        let s = &file.simulation;
+        let clock = Clock {
+            cfl: s.cfl,
+            max_dt: s.max_dt,
+            fixed: s.dt,
+        };
+        let supply = PaintSupply {
+            spacing: options.spacing,
+            default_material: file.paint_material.clone(),
+            pigments: file.pigments.clone(),
+            base_dir: options.base_dir.clone(),
+        };
+        let ids = file.brushes.iter().map(|b| b.id.clone()).collect();
+        let session = Session::new(
+            sim,
+            presets,
+            ids,
+            clock,
+            supply,
+            file_name,
+            pose.active_brush,
+            session::ferrule(&pose),
+        )?;
         let mut replay = Replay {
             file,
             file_name: file_name.to_string(),
             options,
-            sim,
-            presets,
-            brush: (first, brush),
+            session,
             driver,
-            pending_load: vec![None; n],
             applied: 0,
-            brush_stats: BrushStats::default(),
         };
-        replay.sim.track_lineage = true;
-        paint::preflight(&replay)?;
+        replay.preflight()?;
         // Events at t = 0 (paint placed before anything moves).
         replay.apply_events(0.0)?;
         Ok(replay)
@@ -213,7 +145,7 @@ impl Replay {
 
     /// Simulated time (s).
     pub fn time(&self) -> f64 {
-        self.sim.time
+        self.session.time()
     }
 
     /// The file's duration (s).
@@ -221,9 +153,10 @@ impl Replay {
         self.driver.duration()
     }
 
-    /// One step of at most `dt_limit` (s); returns the Δt taken.
+    /// One step of at most `dt_limit` (s), also ending at the next event; returns the Δt
+    /// taken.
     pub fn step(&mut self, dt_limit: f64) -> Result<f64, ReplayError> {
-        let t0 = self.sim.time;
+        let t0 = self.session.time();
         self.apply_events(t0)?;
         let next_event = self
             .driver
@@ -236,44 +169,8 @@ impl Replay {
         } else {
             dt_limit
         };
-        let s = &self.file.simulation;
-        let dt = match s.dt {
-            Some(fixed) => fixed,
-            None => self
-                .sim
-                .cfl_dt()
-                .min(self.brush.1.dt_limit(s.cfl))
-                .min(s.max_dt),
-        }
-        .min(dt_limit);
-        let t1 = t0 + dt;
-        let pose = self.driver.pose(t1);
-        if pose.active_brush != self.brush.0 {
-            self.change_brush(pose.active_brush, t0)?;
-        }
-        let gravity = self.sim.settings.gravity;
-        let (bi, brush) = &mut self.brush;
-        let rep = brush
-            .step(dt, ferrule(&pose), gravity)
-            .map_err(|source| ReplayError::Brush {
-                brush: self.file.brushes[*bi].id.clone(),
-                time: t1,
-                source,
-            })?;
-        let bs = &mut self.brush_stats;
-        bs.steps += 1;
-        bs.max_speed = bs.max_speed.max(rep.max_speed);
-        bs.max_penetration = bs.max_penetration.max(rep.max_penetration);
-        bs.fibers_in_contact = rep.fibers_in_contact;
-        if let Some(im) = &mut self.sim.immersed {
-            im.capsules = brush.capsules();
-        }
-        let taken = self.sim.step(dt)?;
-        debug_assert_eq!(taken, dt);
-        if let Some(im) = &self.sim.immersed {
-            self.brush_stats.paint_touched = im.last.forces.touched;
-        }
-        Ok(dt)
+        let driver = &self.driver;
+        self.session.step(dt_limit, |t| driver.pose(t))
     }
 
     /// Runs to time `t` (s).
@@ -287,22 +184,40 @@ impl Replay {
         t: f64,
         mut after_step: impl FnMut(&Replay),
     ) -> Result<(), ReplayError> {
-        while self.sim.time < t * (1.0 - 1e-12) {
-            let left = t - self.sim.time;
+        while self.session.time() < t * (1.0 - 1e-12) {
+            let left = t - self.session.time();
             self.step(left)?;
             after_step(self);
         }
         Ok(())
     }
 
-    fn change_brush(&mut self, to: usize, time: f64) -> Result<(), ReplayError> {
-        let pose = self.brush.1.pose();
-        let brush = Brush::new(&self.presets[to], pose).map_err(|source| ReplayError::Brush {
-            brush: self.file.brushes[to].id.clone(),
-            time,
-            source,
-        })?;
-        self.brush = (to, brush);
+    /// Builds every `place_paint` shape still to come once on a scratch complex, so a bad
+    /// shape (a mask that cannot be read, a degenerate polygon) stops the replay before
+    /// anything is written rather than when its time comes.
+    fn preflight(&self) -> Result<(), ReplayError> {
+        let entries = self.driver.timeline().entries();
+        for ev in &entries[self.applied..] {
+            let (Action::PlacePaint, Event::PlacePaint(pp)) =
+                (ev.action, &self.file.events[ev.event])
+            else {
+                continue;
+            };
+            let attr = furrow_core::scene::build::ShapeAttributes {
+                density: 1000.0,
+                length_scale: self.options.spacing,
+                ..Default::default()
+            };
+            session::build_shape(
+                &self.session.supply,
+                &mut furrow_core::complex::Complex::default(),
+                &pp.shape,
+                attr,
+            )
+            .map_err(|e| {
+                session::shape_error(&self.file_name, &StrokeFile::event_path(ev.event), e)
+            })?;
+        }
         Ok(())
     }
 
@@ -317,37 +232,36 @@ impl Replay {
         let events: Vec<_> = entries[self.applied..end].to_vec();
         self.applied = end;
         for ev in events {
+            let path = StrokeFile::event_path(ev.event);
             match ev.action {
                 Action::PlacePaint => {
                     let Event::PlacePaint(pp) = &self.file.events[ev.event] else {
                         unreachable!("the timeline names a place_paint event");
                     };
                     let pp = pp.clone();
-                    let path = StrokeFile::event_path(ev.event);
-                    let v =
-                        paint::place(self, &pp.shape, pp.material.as_deref(), &pp.pigments, &path)?;
-                    self.brush_stats.placed_volume += v;
+                    self.session.place_paint(
+                        &pp.shape,
+                        pp.material.as_deref(),
+                        &pp.pigments,
+                        &path,
+                    )?;
                 }
                 Action::LoadBrush { brush } => {
                     let Event::LoadBrush(lb) = &self.file.events[ev.event] else {
                         unreachable!("the timeline names a load_brush event");
                     };
-                    self.pending_load[brush] = Some(lb.clone());
+                    self.session.load(brush, lb.clone());
                 }
                 Action::Reload { brush, load } => {
                     let Event::LoadBrush(lb) = &self.file.events[load] else {
                         unreachable!("a reload repeats a load_brush event");
                     };
-                    self.pending_load[brush] = Some(lb.clone());
+                    self.session.load(brush, lb.clone());
                 }
                 Action::StrokeStart { brush } => {
-                    if let Some(load) = self.pending_load[brush].take() {
-                        let tips = self.driver.pose(ev.time);
-                        let at = tip_point(&tips, self.presets[brush].fibers.length);
-                        let path = StrokeFile::event_path(ev.event);
-                        let v = paint::deposit_load(self, &load, at, &path)?;
-                        self.brush_stats.placed_volume += v;
-                    }
+                    let tips = self.driver.pose(ev.time);
+                    let at = tip_point(&tips, self.session.presets[brush].fibers.length);
+                    self.session.touch_down(brush, at, &path)?;
                 }
                 Action::BrushChange { .. } | Action::StrokeEnd { .. } => {}
             }

@@ -8,7 +8,8 @@ use std::path::Path;
 use furrow_core::output::{FrameStats, write_atomic};
 use serde::Serialize;
 
-use super::{BrushStats, Replay};
+use super::Replay;
+use crate::session::BrushStats;
 
 /// One line of a replay's `stats.jsonl`: core's frame statistics and the brush's.
 #[derive(Clone, Debug, Serialize)]
@@ -44,9 +45,10 @@ pub struct Coupling {
 
 /// Collects the statistics of frame `frame` (resets the per-frame counters).
 pub fn collect(replay: &mut Replay, frame: usize) -> Result<ReplayStats, super::ReplayError> {
-    let volume = replay.sim.volume()?;
-    let paint = FrameStats::collect(&mut replay.sim, frame, volume);
+    let volume = replay.session.sim.volume()?;
+    let paint = FrameStats::collect(&mut replay.session.sim, frame, volume);
     let coupling = replay
+        .session
         .sim
         .immersed
         .as_ref()
@@ -61,40 +63,52 @@ pub fn collect(replay: &mut Replay, frame: usize) -> Result<ReplayStats, super::
         .unwrap_or_default();
     Ok(ReplayStats {
         paint,
-        brush: replay.file.brushes[replay.brush.0].id.clone(),
-        brush_stats: replay.brush_stats,
+        brush: replay.session.brush_ids[replay.session.brush.0].clone(),
+        brush_stats: replay.session.brush_stats,
         coupling,
     })
 }
 
-/// The brush's fibers as legacy-VTK polydata: one polyline per fiber, with per-point
-/// `radius` (m) and `velocity` (m/s).
+/// The brush's fibers as a legacy-VTK unstructured grid of line cells, one per fiber
+/// segment, with per-cell `fiber` (its index) and per-point `radius` (m) and `velocity`
+/// (m/s). An unstructured grid, not polydata, so that meshio reads it as ParaView does.
 pub fn fibers_vtk(replay: &Replay) -> String {
-    let fibers = replay.brush.1.fibers();
+    let fibers = replay.session.brush.1.fibers();
     let n: usize = fibers.iter().map(|f| f.x.len()).sum();
     let mut s = String::new();
     let _ = writeln!(s, "# vtk DataFile Version 3.0");
     let _ = writeln!(
         s,
         "furrow brush '{}' t = {:.9} s",
-        replay.file.brushes[replay.brush.0].id, replay.sim.time
+        replay.session.brush_ids[replay.session.brush.0], replay.session.sim.time
     );
-    let _ = writeln!(s, "ASCII\nDATASET POLYDATA\nPOINTS {n} double");
+    let _ = writeln!(s, "ASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS {n} double");
     for f in fibers {
         for x in &f.x {
             let _ = writeln!(s, "{:e} {:e} {:e}", x.x, x.y, x.z);
         }
     }
-    let size: usize = fibers.iter().map(|f| f.x.len() + 1).sum();
-    let _ = writeln!(s, "LINES {} {size}", fibers.len());
+    let segments: usize = fibers.iter().map(|f| f.x.len().saturating_sub(1)).sum();
+    let _ = writeln!(s, "CELLS {segments} {}", 3 * segments);
     let mut base = 0;
     for f in fibers {
-        let _ = write!(s, "{}", f.x.len());
-        for k in 0..f.x.len() {
-            let _ = write!(s, " {}", base + k);
+        for k in 1..f.x.len() {
+            let _ = writeln!(s, "2 {} {}", base + k - 1, base + k);
         }
-        let _ = writeln!(s);
         base += f.x.len();
+    }
+    let _ = writeln!(s, "CELL_TYPES {segments}");
+    for _ in 0..segments {
+        let _ = writeln!(s, "3");
+    }
+    let _ = writeln!(
+        s,
+        "CELL_DATA {segments}\nSCALARS fiber int 1\nLOOKUP_TABLE default"
+    );
+    for (i, f) in fibers.iter().enumerate() {
+        for _ in 1..f.x.len() {
+            let _ = writeln!(s, "{i}");
+        }
     }
     let _ = writeln!(
         s,

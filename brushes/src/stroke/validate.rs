@@ -2,7 +2,10 @@
 //! [`Timeline::build`](super::timeline::Timeline::build) checks).
 //!
 //! Every f64 is checked to be finite: a parsed file cannot hold NaN (JSON has none), but a
-//! file built in code can, and serde_json would write it as `null`.
+//! file built in code can, and serde_json would write it as `null`. Every number is also
+//! checked against the range a painting can use ([`Limits`]): an absurd finite value
+//! (`1e308`) is named here, at its key, before anything runs or is written, instead of
+//! failing later under another name.
 
 use std::collections::BTreeSet;
 
@@ -47,18 +50,115 @@ fn non_negative(path: &str, v: f64, unit: &str) -> Check {
     }
 }
 
+/// At most `max`, with what the bound is in the message.
+fn at_most(path: &str, v: f64, max: f64, unit: &str, what: &str) -> Check {
+    if v <= max {
+        Ok(())
+    } else {
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        Err(StrokeError::new(
+            path,
+            format!(
+                "{}{unit} is out of range: {what} is at most {}{unit}",
+                num(v),
+                num(max)
+            ),
+        ))
+    }
+}
+
+/// The largest canvas side furrow paints on (m).
+pub const MAX_CANVAS: f64 = 1.0;
+/// The longest time a file may span (s): a day of painting.
+pub const MAX_TIME: f64 = 86_400.0;
+/// The largest gravity component (m/s²).
+pub const MAX_GRAVITY: f64 = 1e3;
+/// The largest time step (s).
+pub const MAX_STEP: f64 = 1.0;
+/// The largest pigment concentration.
+pub const MAX_CONCENTRATION: f64 = 1e6;
+/// The largest canvas friction coefficient.
+pub const MAX_FRICTION: f64 = 1e6;
+
+/// The ranges of positions and sizes in a file, from its canvas: positions lie within one
+/// canvas side of the canvas, sizes (radii, thicknesses, spacings) are at most its larger
+/// side.
+struct Limits {
+    width: f64,
+    height: f64,
+    side: f64,
+}
+
+impl Limits {
+    fn x(&self, path: &str, v: f64) -> Check {
+        self.coordinate(path, v, self.width, "x")
+    }
+    fn y(&self, path: &str, v: f64) -> Check {
+        self.coordinate(path, v, self.height, "y")
+    }
+    fn coordinate(&self, path: &str, v: f64, extent: f64, axis: &str) -> Check {
+        finite(path, v)?;
+        let (lo, hi) = (-self.side, extent + self.side);
+        if (lo..=hi).contains(&v) {
+            Ok(())
+        } else {
+            Err(StrokeError::new(
+                path,
+                format!(
+                    "{} m is out of range: a canvas {axis} lies within one canvas side of the \
+                     canvas, in [{}, {}] m",
+                    num(v),
+                    num(lo),
+                    num(hi)
+                ),
+            ))
+        }
+    }
+    fn size(&self, path: &str, v: f64) -> Check {
+        positive(path, v, "m")?;
+        at_most(
+            path,
+            v,
+            self.side,
+            "m",
+            "a size on this canvas (its larger side)",
+        )
+    }
+}
+
 /// Checks everything about `file` except the timeline.
 pub(crate) fn static_checks(file: &StrokeFile) -> Check {
     let c = &file.canvas;
     positive("canvas.width", c.width, "m")?;
+    at_most("canvas.width", c.width, MAX_CANVAS, "m", "a canvas side")?;
     positive("canvas.height", c.height, "m")?;
+    at_most("canvas.height", c.height, MAX_CANVAS, "m", "a canvas side")?;
     non_negative("canvas.friction", c.friction, "")?;
+    at_most(
+        "canvas.friction",
+        c.friction,
+        MAX_FRICTION,
+        "",
+        "a friction coefficient",
+    )?;
+    let limits = Limits {
+        width: c.width,
+        height: c.height,
+        side: c.width.max(c.height),
+    };
 
     let s = &file.simulation;
     positive("simulation.cfl", s.cfl, "")?;
+    at_most("simulation.cfl", s.cfl, 100.0, "", "a CFL number")?;
     positive("simulation.max_dt", s.max_dt, "s")?;
+    at_most("simulation.max_dt", s.max_dt, MAX_STEP, "s", "a time step")?;
     if let Some(dt) = s.dt {
         positive("simulation.dt", dt, "s")?;
+        at_most("simulation.dt", dt, MAX_STEP, "s", "a time step")?;
     }
     positive("simulation.tolerance", s.tolerance, "")?;
     if s.tolerance >= 1.0 {
@@ -77,8 +177,23 @@ pub(crate) fn static_checks(file: &StrokeFile) -> Check {
         ));
     }
     positive("simulation.frame_interval", s.frame_interval, "s")?;
+    at_most(
+        "simulation.frame_interval",
+        s.frame_interval,
+        MAX_TIME,
+        "s",
+        "a frame interval",
+    )?;
     for (k, g) in s.gravity.iter().enumerate() {
-        finite(&format!("simulation.gravity[{k}]"), *g)?;
+        let path = format!("simulation.gravity[{k}]");
+        finite(&path, *g)?;
+        at_most(
+            &path,
+            g.abs(),
+            MAX_GRAVITY,
+            "m/s²",
+            "the size of a gravity component",
+        )?;
     }
 
     materials(file)?;
@@ -95,7 +210,7 @@ pub(crate) fn static_checks(file: &StrokeFile) -> Check {
     names_at(&ids, |i| format!("brushes[{i}].id"), "brush id")?;
 
     for (i, e) in file.events.iter().enumerate() {
-        event(file, e).map_err(|err| err.under(&format!("events[{i}]")))?;
+        event(file, &limits, e).map_err(|err| err.under(&format!("events[{i}]")))?;
     }
     Ok(())
 }
@@ -150,10 +265,10 @@ fn names_at(items: &[String], path: impl Fn(usize) -> String, what: &str) -> Che
     Ok(())
 }
 
-fn event(file: &StrokeFile, e: &Event) -> Check {
+fn event(file: &StrokeFile, limits: &Limits, e: &Event) -> Check {
     match e {
         Event::PlacePaint(p) => {
-            canvas_paint(&p.shape).map_err(|err| err.under("shape"))?;
+            canvas_paint(limits, &p.shape).map_err(|err| err.under("shape"))?;
             if let Some(m) = &p.material {
                 material_ref(file, "material", m)?;
             }
@@ -162,13 +277,25 @@ fn event(file: &StrokeFile, e: &Event) -> Check {
         Event::LoadBrush(l) => {
             pigments(file, &l.pigments).map_err(|err| err.under("pigments"))?;
             positive("amount", l.amount, "m³ (a paint volume)")?;
+            // The load lands as a half ball; it must fit on the canvas.
+            let most = 2.0 / 3.0 * std::f64::consts::PI * (limits.side / 2.0).powi(3);
+            at_most(
+                "amount",
+                l.amount,
+                most,
+                "m³",
+                "a load on this canvas (a half ball as wide as its larger side)",
+            )?;
             if let Some(m) = &l.material {
                 material_ref(file, "material", m)?;
             }
             Ok(())
         }
-        Event::Wait(w) => positive("duration", w.duration, "s"),
-        Event::Stroke(s) => stroke(s),
+        Event::Wait(w) => {
+            positive("duration", w.duration, "s")?;
+            at_most("duration", w.duration, MAX_TIME, "s", "a wait")
+        }
+        Event::Stroke(s) => stroke(limits, s),
         Event::BrushChange(_) | Event::Reload => Ok(()),
     }
 }
@@ -190,6 +317,7 @@ fn pigments(file: &StrokeFile, p: &Pigments) -> Check {
             ));
         }
         non_negative(name, c, "(a concentration)")?;
+        at_most(name, c, MAX_CONCENTRATION, "", "a concentration")?;
     }
     let sum = p.values().fold(0.0, |s, c| s + c);
     if sum > 0.0 {
@@ -205,11 +333,15 @@ fn pigments(file: &StrokeFile, p: &Pigments) -> Check {
     }
 }
 
-fn canvas_paint(shape: &CanvasPaint) -> Check {
+fn canvas_paint(limits: &Limits, shape: &CanvasPaint) -> Check {
+    let point = |path: &str, p: &[f64; 2]| -> Check {
+        limits.x(&format!("{path}[0]"), p[0])?;
+        limits.y(&format!("{path}[1]"), p[1])
+    };
     let corners = |min: &[f64; 2], max: &[f64; 2]| -> Check {
+        point("min", min)?;
+        point("max", max)?;
         for k in 0..2 {
-            finite(&format!("min[{k}]"), min[k])?;
-            finite(&format!("max[{k}]"), max[k])?;
             if min[k] >= max[k] {
                 return Err(StrokeError::new(
                     format!("max[{k}]"),
@@ -223,7 +355,7 @@ fn canvas_paint(shape: &CanvasPaint) -> Check {
         }
         Ok(())
     };
-    let spacing = |s: &Option<f64>| s.map_or(Ok(()), |s| positive("spacing", s, "m"));
+    let spacing = |s: &Option<f64>| s.map_or(Ok(()), |s| limits.size("spacing", s));
     match shape {
         CanvasPaint::Glob {
             center,
@@ -231,11 +363,10 @@ fn canvas_paint(shape: &CanvasPaint) -> Check {
             height,
             cells,
         } => {
-            finite("center[0]", center[0])?;
-            finite("center[1]", center[1])?;
-            positive("radius", *radius, "m")?;
+            point("center", center)?;
+            limits.size("radius", *radius)?;
             if let Some(h) = height {
-                positive("height", *h, "m")?;
+                limits.size("height", *h)?;
             }
             if *cells == Some(0) {
                 return Err(StrokeError::new("cells", "must be at least 1"));
@@ -249,7 +380,7 @@ fn canvas_paint(shape: &CanvasPaint) -> Check {
             spacing: s,
         } => {
             corners(min, max)?;
-            positive("thickness", *thickness, "m")?;
+            limits.size("thickness", *thickness)?;
             spacing(s)
         }
         CanvasPaint::Polygons {
@@ -268,11 +399,10 @@ fn canvas_paint(shape: &CanvasPaint) -> Check {
                     ));
                 }
                 for (j, p) in ring.iter().enumerate() {
-                    finite(&format!("polygons[{i}][{j}][0]"), p[0])?;
-                    finite(&format!("polygons[{i}][{j}][1]"), p[1])?;
+                    point(&format!("polygons[{i}][{j}]"), p)?;
                 }
             }
-            positive("thickness", *thickness, "m")?;
+            limits.size("thickness", *thickness)?;
             spacing(s)
         }
         CanvasPaint::Mask {
@@ -288,7 +418,7 @@ fn canvas_paint(shape: &CanvasPaint) -> Check {
                 return Err(StrokeError::new("path", "empty image path"));
             }
             corners(min, max)?;
-            positive("thickness", *thickness, "m")?;
+            limits.size("thickness", *thickness)?;
             if let Some(t) = threshold {
                 finite("threshold", *t)?;
                 if !(0.0..=1.0).contains(t) {
@@ -303,7 +433,7 @@ fn canvas_paint(shape: &CanvasPaint) -> Check {
     }
 }
 
-fn stroke(s: &Stroke) -> Check {
+fn stroke(limits: &Limits, s: &Stroke) -> Check {
     let mut seen = BTreeSet::new();
     for (k, c) in s.reported.iter().enumerate() {
         if !seen.insert(*c) {
@@ -320,15 +450,16 @@ fn stroke(s: &Stroke) -> Check {
         ));
     }
     for (i, p) in s.samples.iter().enumerate() {
-        sample(s, p).map_err(|e| e.under(&format!("samples[{i}]")))?;
+        sample(limits, s, p).map_err(|e| e.under(&format!("samples[{i}]")))?;
     }
     Ok(())
 }
 
-fn sample(s: &Stroke, p: &Sample) -> Check {
+fn sample(limits: &Limits, s: &Stroke, p: &Sample) -> Check {
     non_negative("t", p.t, "s (times count from the start of the file)")?;
-    finite("x", p.x)?;
-    finite("y", p.y)?;
+    at_most("t", p.t, MAX_TIME, "s", "a sample time")?;
+    limits.x("x", p.x)?;
+    limits.y("y", p.y)?;
     for c in [Channel::Pressure, Channel::Tilt, Channel::Twist] {
         let listed = s.reported.contains(&c);
         match (listed, p.has(c)) {
@@ -369,6 +500,7 @@ fn sample(s: &Stroke, p: &Sample) -> Check {
     }
     if let Some(tw) = p.twist {
         finite("twist", tw)?;
+        at_most("twist", tw.abs(), 1e6, "°", "the size of a twist angle")?;
     }
     Ok(())
 }
@@ -398,7 +530,8 @@ fn tilt(t: &Tilt) -> Check {
                     ),
                 ));
             }
-            finite("azimuth", azimuth)
+            finite("azimuth", azimuth)?;
+            at_most("azimuth", azimuth.abs(), 1e6, "°", "the size of an azimuth")
         }
     }
 }

@@ -109,12 +109,3 @@ pub fn fiber_deflection(quick: bool) -> Vec<CaseResult> {
         ),
     )]
 }
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn quick_case_passes() {
-        let r = super::fiber_deflection(true);
-        assert!(r.iter().all(|c| c.passed), "{r:#?}");
-    }
-}

@@ -217,12 +217,3 @@ pub fn fiber_energy(quick: bool) -> Vec<CaseResult> {
     out.extend(drag::drag_presets(quick));
     out
 }
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn quick_case_passes() {
-        let r = super::fiber_energy(true);
-        assert!(r.iter().all(|c| c.passed), "{r:#?}");
-    }
-}

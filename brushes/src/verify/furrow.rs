@@ -85,22 +85,22 @@ fn run(quick: bool) -> Result<CaseResult, String> {
     let spacing = options.spacing;
     let lambda0 = 4e-4;
     let mut replay = Replay::new(file, CASE, options).map_err(|e| e.to_string())?;
-    let m0 = replay.sim.complex.particles.total_mass();
+    let m0 = replay.session.sim.complex.particles.total_mass();
     let end = replay.duration();
     replay.advance_to(end).map_err(|e| e.to_string())?;
-    let m1 = replay.sim.complex.particles.total_mass();
+    let m1 = replay.session.sim.complex.particles.total_mass();
     let mass_err = (m1 - m0).abs() / m0;
-    let vol = replay.sim.volume().map_err(|e| e.to_string())?;
-    let p = &replay.sim.complex.particles;
+    let vol = replay.session.sim.volume().map_err(|e| e.to_string())?;
+    let p = &replay.session.sim.complex.particles;
     let rest: f64 = (0..p.len()).map(|i| p.mass[i] / p.density[i]).sum();
     let drift = (vol - rest).abs() / rest;
     // The brush's footprint across the stroke: the flat ferrule's width (12 mm) about y = 1 cm.
-    let half = match replay.presets[0].layout {
+    let half = match replay.session.presets[0].layout {
         crate::brush::layout::Layout::Flat { width, .. } => 0.5 * width,
         _ => unreachable!("the case uses the flat preset"),
     };
     let x_c = if quick { 0.012 } else { 0.015 };
-    let inc = &replay.sim.topology().incidence;
+    let inc = &replay.session.sim.topology().incidence;
     let mut profile: Vec<(f64, f64)> = (0..p.len())
         .filter(|&i| {
             !inc.tris(i).is_empty()
@@ -131,7 +131,7 @@ fn run(quick: bool) -> Result<CaseResult, String> {
     let troughs = (1..lam.len() - 1)
         .filter(|&k| lam[k] < lambda0 * 0.7 && lam[k] <= lam[k - 1] && lam[k] <= lam[k + 1])
         .count();
-    let c = &replay.sim.complex;
+    let c = &replay.session.sim.complex;
     let shape: Vec<String> = profile
         .iter()
         .map(|(y, l)| format!("{:.2}:{:.0}", y * 1e3, l * 1e6))
@@ -154,21 +154,4 @@ fn run(quick: bool) -> Result<CaseResult, String> {
     let mut r = CaseResult::new(CASE, DEPTH_FLOOR - depth, 0.0, detail);
     r.passed &= ridges >= 2 && mass_err <= MASS_EXACT && drift <= VOLUME_DRIFT;
     Ok(r)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn furrow_profile_quick() {
-        let r = furrow_profile(true);
-        for c in &r {
-            eprintln!(
-                "{}: {} ({:.3e} ≤ {:.3e}) {}",
-                c.case, c.passed, c.error, c.tolerance, c.detail
-            );
-        }
-        assert!(r.iter().all(|c| c.passed));
-    }
 }

@@ -1,4 +1,4 @@
-//! Element measures and hat-function gradients (BRIEF §3.1, §4.1).
+//! Element measures and hat-function gradients (docs/method.md §1–2).
 //!
 //! Every formula works on edge vectors produced by a [`Domain`], so the same code serves an
 //! open domain and a periodic box (used by the film verification case).
@@ -65,7 +65,7 @@ pub fn tet_signed_volume(e1: DVec3, e2: DVec3, e3: DVec3) -> f64 {
 }
 
 /// Hat-function gradients of a tet from its vertex positions relative to vertex 0
-/// (`r[0] = 0`). Returns `(∇φ_0..∇φ_3, |V|)`. BRIEF §4.1: `∇φ_i = n / ((x_i − x_j)·n)` with `n`
+/// (`r[0] = 0`). Returns `(∇φ_0..∇φ_3, |V|)`. `∇φ_i = n / ((x_i − x_j)·n)` with `n`
 /// the normal of the opposite face; computed here through the inverse edge matrix, which is
 /// the same thing and orientation-free. Returns `None` for a degenerate tet.
 pub fn tet_gradients(r: [DVec3; 4]) -> Option<([DVec3; 4], f64)> {
@@ -85,7 +85,7 @@ pub fn tet_gradients(r: [DVec3; 4]) -> Option<([DVec3; 4], f64)> {
 }
 
 /// In-plane hat-function gradients of a triangle from positions relative to vertex 0, and its
-/// area. BRIEF §4.1: `∇φ_i = r/|r|²` with `r` the altitude vector from the opposite edge.
+/// area. `∇φ_i = r/|r|²` with `r` the altitude vector from the opposite edge.
 pub fn tri_gradients(r: [DVec3; 3]) -> Option<([DVec3; 3], f64)> {
     let e1 = r[1] - r[0];
     let e2 = r[2] - r[0];
@@ -151,7 +151,7 @@ mod tests {
         for gi in g {
             assert!(gi.dot(n).abs() < 1e-14);
         }
-        // ∂A/∂x_i = A ∇φ_i (BRIEF §4.1), checked by finite differences.
+        // ∂A/∂x_i = A ∇φ_i, checked by finite differences.
         let h = 1e-6;
         for i in 0..3 {
             for k in 0..3 {

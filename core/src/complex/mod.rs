@@ -1,5 +1,5 @@
 //! The simplicial complex: particles (struct of arrays) joined into tetrahedra, free triangles
-//! and free segments; isolated particles are droplets (paper §4, BRIEF §2).
+//! and free segments; isolated particles are droplets (paper §4; docs/method.md §1).
 //!
 //! Only *maximal* simplices are stored: the triangle list holds free triangles (never faces of
 //! a tet), the segment list free segments (never edges of a triangle or tet).
@@ -57,6 +57,16 @@ pub struct Channel {
     pub width: usize,
     /// The values.
     pub data: Vec<f64>,
+    /// Names of the `width` components (the pigments of a pigment channel), for output; when
+    /// empty the components are numbered.
+    pub labels: Vec<String>,
+}
+
+impl Channel {
+    /// The name of component `k`: its label, or its number.
+    pub fn label(&self, k: usize) -> String {
+        self.labels.get(k).cloned().unwrap_or_else(|| k.to_string())
+    }
 }
 
 impl Particles {

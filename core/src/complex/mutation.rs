@@ -354,6 +354,7 @@ mod tests {
             name: "pigment".into(),
             width: 2,
             data: Vec::new(),
+            labels: Vec::new(),
         });
         p.push(
             DVec3::ZERO,

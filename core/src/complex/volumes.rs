@@ -1,5 +1,5 @@
 //! Element geometry cache, control volumes W_n (Eq. 4) and the thickness update that keeps
-//! each particle's volume equal to m/ρ (BRIEF §3.2–3.3).
+//! each particle's volume equal to m/ρ (docs/method.md §1).
 
 use std::f64::consts::PI;
 
@@ -107,8 +107,8 @@ pub struct ControlVolumes {
     pub seg_share: Vec<f64>,
     /// W_n = V_n + λ_n A_n + (π/4) λ_n² L_n (Eq. 4); for a point, m/ρ.
     pub w: Vec<f64>,
-    /// DOF control volumes W_D (BRIEF §4.4): V_m for a tet vertex, A_f λ̄_f for a triangle,
-    /// L_s (π/4) mean(λ²) for a segment. Σ W_D = Σ W_n.
+    /// DOF control volumes W_D (docs/method.md §1): V_m for a tet vertex, A_f λ̄_f for a
+    /// triangle, L_s (π/4) mean(λ²) for a segment. Σ W_D = Σ W_n.
     pub dof: Vec<f64>,
 }
 
@@ -172,7 +172,7 @@ impl ControlVolumes {
         }
     }
 
-    /// The thickness update (BRIEF §3.3): for each particle with triangle or segment
+    /// The thickness update (docs/method.md §1): for each particle with triangle or segment
     /// incidence, solve ρ W_n(λ) = m for λ ≥ `min_thickness`. Returns the total volume that
     /// could not be represented (tet share already above m/ρ, or λ clamped), in m³.
     pub fn update_thickness(
@@ -210,7 +210,7 @@ impl ControlVolumes {
     }
 }
 
-/// The thickness λ that solves a λ² + b λ + c = 0 (BRIEF §3.3): W_n(λ) = m/ρ with
+/// The thickness λ that solves a λ² + b λ + c = 0 (docs/method.md §1): W_n(λ) = m/ρ with
 /// `a` = (π/4) × the particle's segment length share, `b` its triangle area share and
 /// `c` = tet share − m/ρ (c ≤ 0 for a physical state). The stable root, unclamped: it is
 /// negative (or zero) where the tet share alone already exceeds m/ρ.

@@ -13,8 +13,8 @@ use super::resolve::ContactSettings;
 /// coefficient by the local viscosity** of the fluid touching the solid, so that runny fluid
 /// slides off an incline while viscous fluid sticks (Fig. 4, top). The paper gives no formula;
 /// the **linear** scaling with a reference viscosity `settings.mu_ref` and the clamp are our
-/// choice (brief §7). `base` is the material's `friction` (μ_f0), `viscosity` the particle's
-/// current dynamic viscosity in Pa·s. A NaN product yields 0 (no friction).
+/// choice (docs/method.md §6). `base` is the material's `friction` (μ_f0), `viscosity` the
+/// particle's current dynamic viscosity in Pa·s. A NaN product yields 0 (no friction).
 pub fn friction_coefficient(base: f64, viscosity: f64, settings: &ContactSettings) -> f64 {
     (base * viscosity / settings.mu_ref)
         .max(0.0)

@@ -1,7 +1,7 @@
 //! Kinematic solids: geometry, prescribed motion, collision and viscosity-scaled friction.
 //!
 //! Implements §7 of Zhu, Lee, Quigley, Fedkiw, *Codimensional Non-Newtonian Fluids*
-//! (SIGGRAPH 2015) and brief §7:
+//! (SIGGRAPH 2015), with the choices of docs/method.md §6:
 //!
 //! * Solids are **kinematic**: their motion is prescribed ([`Path`]) and they do not react to
 //!   the fluid. Each has a [`SolidShape`] (plane, box, sphere, cylinder, triangle mesh; queries
@@ -17,7 +17,7 @@
 //! Conventions: SI units; signed distance φ negative inside a solid; normals are the solid's
 //! outward unit normals (pointing into the fluid); times are absolute simulation times.
 //!
-//! In the step pipeline (brief §1) this pass runs with the explicit forces (step 5) at the
+//! In the time step (docs/method.md §11) this pass runs with the explicit forces (step 5) at the
 //! positions after advection, and [`resolve_contacts`] records per-particle contact normals and
 //! solid velocities for the pressure projection's normal-velocity filter (step 8).
 
@@ -26,6 +26,7 @@ mod path;
 mod resolve;
 mod shape;
 mod solid;
+mod state;
 
 pub use friction::{FrictionOutcome, apply_friction, friction_coefficient};
 pub use path::{AxisAngle, BasePose, Path, RigidPose};
@@ -35,6 +36,7 @@ pub use resolve::{
 };
 pub use shape::{DEFAULT_SHELL_HALF_THICKNESS, PreparedMesh, SolidShape};
 pub use solid::Solid;
+pub use state::ContactState;
 
 /// Why a solid or the contact settings were rejected. Messages name the solid.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

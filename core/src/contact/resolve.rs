@@ -1,4 +1,5 @@
-//! Particle–solid collision and friction pass (paper §7; pipeline step 5 of brief §1).
+//! Particle–solid collision and friction pass (paper §7; stage 5 of the time step,
+//! docs/method.md §11).
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -24,7 +25,9 @@ pub struct ContactSettings {
     #[serde(default = "default_mu_ref")]
     pub mu_ref: f64,
     /// Upper clamp of the viscosity-scaled friction coefficient (≥ 0, may be +inf).
-    /// Default 10 (sticks on slopes up to about 84°).
+    /// Default 1e6, the value scene and stroke files use: the clamp only keeps the
+    /// coefficient finite, so thick paint sticks on any slope short of vertical (a clamp of
+    /// 10 would let paint of every viscosity slide on slopes steeper than about 84°).
     #[serde(default = "default_max_friction")]
     pub max_friction: f64,
 }
@@ -34,7 +37,7 @@ fn default_mu_ref() -> f64 {
 }
 
 fn default_max_friction() -> f64 {
-    10.0
+    1e6
 }
 
 impl Default for ContactSettings {

@@ -1,4 +1,4 @@
-//! Fiber → fluid immersed-boundary forces (paper §7, BRIEF §10.2): explicit, one way.
+//! Fiber → fluid immersed-boundary forces (paper §7; docs/method.md §10): explicit, one way.
 //!
 //! Each fluid particle within a band `h_IB` of a capsule's surface has its velocity relative
 //! to the capsule, `u = v − w` (w interpolated along the axis), corrected with the smoothed
@@ -31,7 +31,7 @@ use rayon::prelude::*;
 
 use super::capsule_grid::CapsuleGrid;
 use super::{Capsule, ImmersedSettings};
-use crate::step::ContactState;
+use crate::contact::ContactState;
 
 /// Slowest push-out speed (m/s) of paint inside a fiber at rest.
 pub const PUSH_OUT_FLOOR: f64 = 0.01;

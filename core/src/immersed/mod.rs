@@ -28,7 +28,7 @@ pub mod volume_diffusion;
 pub use ib_forces::IbReport;
 pub use volume_diffusion::DiffusionReport;
 
-/// Parameters of the fiber → fluid coupling (paper §7; BRIEF §10.2–10.4).
+/// Parameters of the fiber → fluid coupling (paper §7; docs/method.md §10).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImmersedSettings {
     /// Width h_IB (m) of the band outside a capsule where the smoothed delta falls from 1 to 0.

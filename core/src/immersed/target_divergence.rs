@@ -1,5 +1,5 @@
 //! Target divergence under fibers pressing on codimension-1 paint lying on a solid (paper §7
-//! after Losasso et al. 2008; BRIEF §10.3).
+//! after Losasso et al. 2008; docs/method.md §10).
 //!
 //! A triangle DOF whose three vertices touch a solid (the canvas) is a film of thickness λ̄
 //! (the mean of its vertices') standing on the solid's surface: it fills the slab between the
@@ -9,12 +9,12 @@
 //! that is the displaced volume `V_f`. The projection then gets the target divergence
 //! `r_f = γ_div Σ_k V_f,k / τ_k` (m³/s) on that DOF, `τ_k = max(Δt, r/|w_k|)` the time the
 //! fiber (speed |w_k| at sample k) takes to move one radius: the film under a moving fiber is
-//! pushed apart at the rate at which the fiber sweeps into it. BRIEF §10.3 proposes
+//! pushed apart at the rate at which the fiber sweeps into it. The plain reading is
 //! `γ V/Δt`; that asks for the whole displaced volume in one step, and where the film cannot
 //! move that fast (it is held by friction or by its neighbours) the pressure velocities grow
 //! like 1/Δt, the CFL step shrinks with them, and Δt collapses (measured: 5e-4 s → 3e-11 s
 //! in 40 steps of a capsule dragged through a layer). A fiber at rest presses nothing
-//! aside; the volume diffusion (BRIEF §10.4) thins the film under it. Where no fiber
+//! aside; the volume diffusion (docs/method.md §10) thins the film under it. Where no fiber
 //! presses, `r_f = 0`.
 
 use glam::DVec3;
@@ -22,7 +22,7 @@ use glam::DVec3;
 use super::capsule_grid::CapsuleGrid;
 use super::{Capsule, ImmersedSettings};
 use crate::complex::{Complex, DofMap};
-use crate::step::ContactState;
+use crate::contact::ContactState;
 
 /// Area of the part of a disk of radius `r` below a chord at height `p` above its lowest
 /// point (`p` clamped to [0, 2r]): the circular segment `r² acos((r−p)/r) − (r−p)√(2rp − p²)`.

@@ -1,4 +1,4 @@
-//! Gauss–Seidel volume diffusion out from under fibers (paper §7, BRIEF §10.4).
+//! Gauss–Seidel volume diffusion out from under fibers (paper §7; docs/method.md §10).
 //!
 //! A sheet particle resting on a solid with a fiber over it keeps at most the film that fits
 //! in the gap under the fiber: `m_min = m λ_gap/λ` with `λ_gap = max(gap, λ_floor)` (its area
@@ -19,7 +19,7 @@ use super::capsule_grid::{CapsuleGrid, closest_on_segment};
 use super::{Capsule, ImmersedSettings};
 use crate::complex::mutation::Lineage;
 use crate::complex::{Complex, Incidence};
-use crate::step::ContactState;
+use crate::contact::ContactState;
 
 /// What the diffusion did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

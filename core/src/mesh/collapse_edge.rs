@@ -1,4 +1,4 @@
-//! Edge collapse (paper §8; BRIEF §9.2 step 3): particle `a` merges into particle `b`.
+//! Edge collapse (paper §8; docs/method.md §7): particle `a` merges into particle `b`.
 //!
 //! The survivor takes the mass sum and the mass-weighted momentum (exact). Its position:
 //! - `b`'s own when only `a` is on the boundary of nothing (an interior vertex moving onto a
@@ -38,7 +38,7 @@ pub struct CollapseLimits {
     /// instead of kept as a triangle ([`super::RemeshSettings::collapse_embedded_slivers`]).
     pub drop_flaps: bool,
     /// Whether a boundary collapse whose volume-keeping point lies beyond an end of the
-    /// edge steps off the edge to keep the volume ([`super::RemeshSettings::collapse_off_edge`]).
+    /// edge steps off the edge to keep the volume (only with [`super::Surroundings::Free`]).
     pub off_edge: bool,
 }
 

@@ -293,7 +293,7 @@ impl MeshEditor {
             .transfer(from, to, amount, &mut self.lineage);
     }
 
-    /// The thickness update (BRIEF §3.3) of the particles `vs` at their current elements:
+    /// The thickness update (docs/method.md §1) of the particles `vs` at their current elements:
     /// each with triangle or segment incidence gets the λ ≥ 0 that solves ρ W_n(λ) = m
     /// (0 where its tet share alone exceeds m/ρ); tet-only particles and points are left
     /// as they are. An operation that measures control volumes with a stale λ — a sheet

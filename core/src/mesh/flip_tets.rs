@@ -1,4 +1,4 @@
-//! Tet flips for quality (BRIEF §9.2, "whatever quality improvement the volume needs"): the
+//! Tet flips for quality (docs/method.md §7): the
 //! 2–3 flip (two tets sharing a face become three around the edge joining their apexes) and
 //! the 3–2 flip (three tets around an interior edge become two sharing a face). Both keep the
 //! region, hence the volume, exactly; particles do not move. The flip shifts control volume

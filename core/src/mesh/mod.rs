@@ -1,4 +1,4 @@
-//! Adaptive codimensional meshing (paper §8; BRIEF §9): edge split and collapse with
+//! Adaptive codimensional meshing (paper §8; docs/method.md §7): edge split and collapse with
 //! thresholds from the mean of the incident particles' meshing length scales, tet flips for
 //! quality, the boundary-vertex snap that merges elements across codimensions, and the
 //! codimension transitions (tet → triangles → segments → droplets, back up by snapping).
@@ -17,7 +17,7 @@
 //! ([`editor::MeshEditor::settle_thickness`]), so mass moves with the volume it stands for.
 //!
 //! ```
-//! use furrow_core::mesh::{remesh, RemeshSettings};
+//! use furrow_core::mesh::{remesh, RemeshSettings, Surroundings};
 //! use furrow_core::scene::build::{add_tet_block, ShapeAttributes};
 //! use furrow_core::complex::Complex;
 //! use glam::DVec3;
@@ -28,7 +28,7 @@
 //! // Stretch it to twice its length along x: edges grow past the split threshold.
 //! for x in c.particles.x.iter_mut() { x.x *= 2.0; }
 //! let mass = c.particles.total_mass();
-//! let (c, lineage, report) = remesh(c, &RemeshSettings::default());
+//! let (c, lineage, report) = remesh(c, &RemeshSettings::default(), Surroundings::Free);
 //! assert!(report.splits > 0);
 //! c.validate().unwrap();
 //! assert!((c.particles.total_mass() - mass).abs() <= 1e-12 * mass);
@@ -57,7 +57,7 @@ use crate::complex::mutation::Lineage;
 use collapse_edge::CollapseLimits;
 use editor::MeshEditor;
 
-/// Thresholds of the remesher (BRIEF §9.2; the paper gives none). Lengths are relative to
+/// Thresholds of the remesher (docs/method.md §7; the paper gives none). Lengths are relative to
 /// the mean meshing length scale h̄ of the particles involved, thicknesses absolute.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RemeshSettings {
@@ -92,48 +92,18 @@ pub struct RemeshSettings {
     /// lubrication flow asks (the Huppert puddle), at 1/s² of the isotropic count; length
     /// scales are then meshing-space lengths (horizontal ones, for this metric).
     pub metric: glam::DVec3,
-    /// Keep a thin volume a volume (off by default): a flat tet with at most one free face
-    /// is collapsed, along any of its edges and making edges up to
+    /// Keep a thin volume a volume (off by default; scene key
+    /// `remesh.collapse_embedded_slivers`): a flat tet with at most one free face is
+    /// collapsed, along any of its edges and making edges up to
     /// [`EMBEDDED_SLIVER_STRETCH`] times the split threshold, before it would be
     /// flattened, and a collapse drops the image of a removed tet whose vertices all keep
     /// tets instead of leaving it as a triangle. Either way the triangles would lie on or
-    /// in the volume, unsupported from below: on the remeshed Huppert puddle the
-    /// projection kicked them to 0.1–0.75 m/s (the physical speed is 1e-4 m/s). Off, a
-    /// glob dragged into sheets and filaments (`assets/strokes/glob-drag.json`) runs as
-    /// before; on, its last frame took minutes instead of seconds, which is not yet
-    /// understood.
+    /// in the volume, unsupported from below, and the projection kicks them (on the
+    /// remeshed Huppert puddle to 0.1–0.75 m/s, a thousand times the flow's speed). It is
+    /// off by default because a glob dragged into sheets and filaments
+    /// (`assets/strokes/glob-drag.json`) then takes minutes for its last frame instead of
+    /// seconds, for reasons not yet understood.
     pub collapse_embedded_slivers: bool,
-    /// Let a boundary collapse whose volume-keeping point lies beyond an end of the edge
-    /// step off the edge, along the volume gradient, to keep the volume exactly (on by
-    /// default). Off, the survivor stays at the clamped end and the collapse may change
-    /// its stars' volume by up to [`collapse_edge::MAX_COLLAPSE_VOLUME_CHANGE`]; those
-    /// changes were the larger part of the 10,000-step soak's remeshing drift. A
-    /// simulation with solids turns it off ([`crate::step::Simulation`]'s remesh stage):
-    /// the step is along the surface normal, into or away from a solid a vertex may rest
-    /// on; with it on, the remeshed Huppert puddle slowed from 1.9 t0 to steps of about
-    /// 1e-3 t0 (near-flat tets on its top surface held Δt through the inversion guard,
-    /// speeds reached 10 times the flow's), which is not yet fully understood.
-    pub collapse_off_edge: bool,
-    /// Give back the measured volume that an operation changes by changing particles'
-    /// counting rule — codimension transitions (flattening a tet, thinning or rupturing a
-    /// triangle), surface-sliver removals and collapses beside sheets and filaments — by
-    /// moving the surrounding tet vertices ([`restore_volume::keeping_measured_volume`]).
-    /// Off, each keeps its change: a vertex that joins or leaves a sheet switches between
-    /// counting its tet share and max(m/ρ, share).
-    ///
-    /// **Off by default**, as measured. On, the remeshing's own change in the soak falls
-    /// to rounding per operation (20 cells, 300 steps: collapses 2.5e-12 absolute over
-    /// 17,580), but the full 10,000-step soak with a uniform h drifted 1.177e-3 (1.14e-3
-    /// off: the drift is the advection's, and the trajectory moved) and a tet with a 0.97°
-    /// dihedral angle survived a step (1.00° off; the moves may halve a tet's quality; stage
-    /// 5 now sweeps again for tets under the floor). In a simulation
-    /// with solids ([`crate::step::Simulation`]'s remesh stage turns it off there even when
-    /// asked for) the flat-stroke golden replay ran 29,280 steps instead of 484 and its
-    /// tail broke into 1,163 segments: the move changes the movers' W without moving
-    /// mass, so their densities m/W are off and the projection's volume correction kicks
-    /// them. With a density rebalance after the move (an experiment) flat-stroke ran 496
-    /// steps and looked as before.
-    pub give_back_volume: bool,
 }
 
 impl Default for RemeshSettings {
@@ -152,8 +122,6 @@ impl Default for RemeshSettings {
             snap: true,
             metric: glam::DVec3::ONE,
             collapse_embedded_slivers: false,
-            collapse_off_edge: true,
-            give_back_volume: false,
         }
     }
 }
@@ -266,10 +234,31 @@ fn collapse_either(ed: &mut MeshEditor, a: u32, b: u32, lim: &CollapseLimits) ->
         || collapse_edge::try_collapse_edge(ed, into, from, lim)
 }
 
+/// What the remesher must know of the paint's surroundings.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Surroundings {
+    /// Nothing but the paint. A boundary collapse whose volume-keeping point lies beyond an
+    /// end of its edge steps off the edge along the volume gradient and keeps its stars'
+    /// volume exactly.
+    #[default]
+    Free,
+    /// Kinematic solids are present. Such a collapse keeps its survivor at the clamped end
+    /// and may change its stars' volume by up to
+    /// [`collapse_edge::MAX_COLLAPSE_VOLUME_CHANGE`]: the off-edge step is along the
+    /// surface normal, so it would push a vertex resting on a solid into it or lift it off.
+    /// On the remeshed Huppert puddle the off-edge step left near-flat tets on the top
+    /// surface that held Δt through the inversion guard.
+    Solids,
+}
+
 /// One remeshing pass (see the module documentation). Returns the new complex, each new
 /// particle's parents in the old one, and what was done.
-pub fn remesh(complex: Complex, s: &RemeshSettings) -> (Complex, Lineage, RemeshReport) {
-    remesh_observed(complex, s, &mut |_, _| {})
+pub fn remesh(
+    complex: Complex,
+    s: &RemeshSettings,
+    around: Surroundings,
+) -> (Complex, Lineage, RemeshReport) {
+    remesh_observed(complex, s, around, &mut |_, _| {})
 }
 
 /// [`remesh`], calling `after(editor, operation)` after every single operation (property
@@ -277,6 +266,7 @@ pub fn remesh(complex: Complex, s: &RemeshSettings) -> (Complex, Lineage, Remesh
 pub fn remesh_observed(
     complex: Complex,
     s: &RemeshSettings,
+    around: Surroundings,
     after: &mut dyn FnMut(&MeshEditor, &'static str),
 ) -> (Complex, Lineage, RemeshReport) {
     let mut ed = MeshEditor::new(complex);
@@ -288,7 +278,7 @@ pub fn remesh_observed(
         c_split: s.c_split,
         min_quality: s.min_quality,
         drop_flaps: s.collapse_embedded_slivers,
-        off_edge: s.collapse_off_edge,
+        off_edge: around == Surroundings::Free,
     };
     let thickness = |ed: &MeshEditor, vs: &[u32]| {
         vs.iter()
@@ -303,8 +293,7 @@ pub fn remesh_observed(
         for f in 0..ed.complex.tris.len() as u32 {
             if ed.tri_alive(f) && thickness(&ed, &ed.complex.tris[f as usize]) < s.rupture_thickness
             {
-                let ff = ed.complex.tris[f as usize];
-                kept(&mut ed, &ff, s, |ed| transitions::rupture_triangle(ed, f));
+                transitions::rupture_triangle(&mut ed, f);
                 r.triangles_ruptured += 1;
                 after(&ed, "rupture triangle");
             }
@@ -320,7 +309,7 @@ pub fn remesh_observed(
             ed.remove_seg(sg);
             r.segments_ruptured += 1;
             after(&ed, "rupture segment");
-        } else if ed.edge(a, b).length() < s.c_drop * d && collapse_kept(&mut ed, a, b, &lim, s) {
+        } else if ed.edge(a, b).length() < s.c_drop * d && collapse_either(&mut ed, a, b, &lim) {
             r.droplets += 1;
             after(&ed, "droplet");
         }
@@ -356,7 +345,7 @@ pub fn remesh_observed(
         if len >= s.c_coll * ed.mean_h(&[a, b]) {
             continue;
         }
-        if collapse_kept(&mut ed, a, b, &lim, s) {
+        if collapse_either(&mut ed, a, b, &lim) {
             r.collapses += 1;
             after(&ed, "collapse");
         }
@@ -409,11 +398,11 @@ pub fn remesh_observed(
             },
             min_quality: 0.0,
             drop_flaps: s.collapse_embedded_slivers,
-            off_edge: s.collapse_off_edge,
+            off_edge: around == Surroundings::Free,
         };
         let tried = if embedded_flat { 6 } else { 2 };
         for (_, a, b) in es.into_iter().take(tried) {
-            if collapse_kept(&mut ed, a, b, &lim_q, s) {
+            if collapse_either(&mut ed, a, b, &lim_q) {
                 r.collapses += 1;
                 after(&ed, "quality collapse");
                 break;
@@ -452,16 +441,12 @@ pub fn remesh_observed(
                 || (sweep == 0
                     && quality::tet_min_altitude(p) < s.c_flat * ed.mean_h(&tt)
                     && boundary_faces() >= 2);
-            if flat
-                && kept(&mut ed, &tt, s, |ed| {
-                    remove_sliver::try_remove_surface_sliver(ed, t)
-                })
-            {
+            if flat && remove_sliver::try_remove_surface_sliver(&mut ed, t) {
                 r.slivers_removed += 1;
                 changed = true;
                 after(&ed, "remove surface sliver");
             } else if flat {
-                kept(&mut ed, &tt, s, |ed| transitions::flatten_tet(ed, t));
+                transitions::flatten_tet(&mut ed, t);
                 r.tets_flattened += 1;
                 changed = true;
                 after(&ed, "flatten tet");
@@ -484,7 +469,7 @@ pub fn remesh_observed(
             .map(|k| (p[(k + 1) % 3] - p[k]).length())
             .fold(f64::INFINITY, f64::min);
         if quality::tri_min_altitude(p) < s.c_flat * hbar && shortest >= s.c_coll * hbar {
-            kept(&mut ed, &ff, s, |ed| transitions::thin_triangle(ed, f));
+            transitions::thin_triangle(&mut ed, f);
             r.triangles_thinned += 1;
             after(&ed, "thin triangle");
         }
@@ -496,47 +481,6 @@ pub fn remesh_observed(
     after(&ed, "cleanup");
     let (c, lineage) = ed.finish();
     (c, lineage, r)
-}
-
-/// Smallest fraction of its quality a tet may keep when the surface moves to give back an
-/// operation's volume change (as for snaps and surface slivers).
-const GIVE_BACK_QUALITY_KEPT: f64 = 0.5;
-
-/// Runs `op` at the elements of `around`, giving back the measured-volume change of its
-/// particles' counting rules where the settings ask for it.
-fn kept<R>(
-    ed: &mut MeshEditor,
-    around: &[u32],
-    s: &RemeshSettings,
-    op: impl FnOnce(&mut MeshEditor) -> R,
-) -> R {
-    if s.give_back_volume {
-        restore_volume::keeping_measured_volume(ed, around, GIVE_BACK_QUALITY_KEPT, op)
-    } else {
-        op(ed)
-    }
-}
-
-/// [`collapse_either`] through [`kept`] where a sheet or filament particle is at the edge
-/// or beside it, or where the collapse may leave a triangle image (whose vertices become
-/// sheet vertices). Elsewhere, among tets only, the collapse keeps the tet volume by its
-/// merged point, and that is the measured volume there; measuring every collapse made the
-/// soak's remeshing 80 % slower.
-fn collapse_kept(
-    ed: &mut MeshEditor,
-    a: u32,
-    b: u32,
-    lim: &CollapseLimits,
-    s: &RemeshSettings,
-) -> bool {
-    if s.give_back_volume
-        && (restore_volume::near_codimensional(ed, &[a, b])
-            || collapse_edge::may_leave_sheet(ed, a, b))
-    {
-        kept(ed, &[a, b], s, |ed| collapse_either(ed, a, b, lim))
-    } else {
-        collapse_either(ed, a, b, lim)
-    }
 }
 
 fn quality_of(ed: &MeshEditor, t: u32) -> f64 {

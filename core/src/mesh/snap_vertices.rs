@@ -1,4 +1,4 @@
-//! Boundary-vertex snap (paper §8, after Da et al. 2014; BRIEF §9.2 step 1): two
+//! Boundary-vertex snap (paper §8, after Da et al. 2014; docs/method.md §7): two
 //! non-neighbouring boundary or codimensional vertices closer than `c_snap · h̄` become one
 //! vertex, which glues elements across codimensions: a droplet is reabsorbed, a filament end
 //! rejoins the sheet or volume it touches, two sheets that meet share a vertex.

@@ -1,4 +1,4 @@
-//! Edge split (paper §8; BRIEF §9.2 step 2): a new particle at the midpoint of edge (a, b),
+//! Edge split (paper §8; docs/method.md §7): a new particle at the midpoint of edge (a, b),
 //! every incident tet, triangle and segment cut in two.
 //!
 //! Mass rule (exact and local): a midpoint split halves the elements around the edge, so a

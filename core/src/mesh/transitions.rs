@@ -1,12 +1,12 @@
-//! Codimension down-transitions (BRIEF §9.2 step 4): a flat tet becomes triangles, a cap
+//! Codimension down-transitions (docs/method.md §7): a flat tet becomes triangles, a cap
 //! triangle becomes segments, a sheet thinner than its rupture thickness tears into rims and
 //! filaments, a filament thinner than its rupture diameter breaks into droplets.
 //!
 //! No particle's mass changes here: mass, momentum and every attribute stay on the
-//! particles, and the volume moves to the new elements through the thickness update (§3.3),
-//! which solves ρ W_n(λ) = m; it is done for the element's vertices right away
-//! ([`MeshEditor::settle_thickness`]), so later operations in the pass see the new sheet's λ.
-//! Up-transitions are the vertex snap.
+//! particles, and the volume moves to the new elements through the thickness update
+//! (docs/method.md §1), which solves ρ W_n(λ) = m; it is done for the element's vertices
+//! right away ([`MeshEditor::settle_thickness`]), so later operations in the pass see the new
+//! sheet's λ. Up-transitions are the vertex snap.
 
 use glam::DVec3;
 

@@ -1,5 +1,5 @@
 //! Assembly of the codimensional Poisson matrices `diag(d) + s · Gᵀ M G` (paper Eq. 6, §4;
-//! BRIEF §4.5, §5) and Dirichlet elimination that keeps them SPD.
+//! docs/method.md §2, §4) and Dirichlet elimination that keeps them SPD.
 
 use glam::{DMat3, DVec3};
 

@@ -4,7 +4,7 @@
 //! the *volume-weighted* gradient `W_i ∇p` at particle i. They are stored as compressed rows,
 //! one row per particle, entries sorted by DOF.
 //!
-//! **G (pressure, BRIEF §4.2)** is minus the transpose of the divergence
+//! **G (pressure, docs/method.md §2)** is minus the transpose of the divergence
 //! `(Dv)_m = ∫ ∇·v` over DOF m's element(s), so `GᵀW⁻¹G` is symmetric, and the free surface
 //! `p = 0` outside the fluid is built in: at a boundary particle the coefficients do not sum
 //! to zero, exactly as if a ghost neighbour held p = 0.
@@ -12,11 +12,11 @@
 //! - free triangle f ∋ i: `g_{i,f} = −λ_i A_f ∇φ_i^f`
 //! - free segment s ∋ i: `g_{i,s} = −(π/4) λ_i² L_s ∇φ_i^s`
 //!
-//! **G_N (viscosity, elasticity, heat, BRIEF §4.3)** annihilates constants at every particle,
-//! so a rigid translation or a constant temperature feels nothing (an insulated, traction-free
-//! surface). Its tet part is the strong gradient `+(V_t/4)∇φ_m^t` (exact for linear fields);
-//! its triangle and segment parts are G's minus their row sum spread over the particle's codim
-//! DOFs by volume share. At interior particles G_N = G.
+//! **G_N (viscosity, elasticity, heat; docs/method.md §2)** annihilates constants at every
+//! particle, so a rigid translation or a constant temperature feels nothing (an insulated,
+//! traction-free surface). Its tet part is the strong gradient `+(V_t/4)∇φ_m^t` (exact for
+//! linear fields); its triangle and segment parts are G's minus their row sum spread over the
+//! particle's codim DOFs by volume share. At interior particles G_N = G.
 
 use std::f64::consts::PI;
 

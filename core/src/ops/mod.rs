@@ -1,5 +1,5 @@
-//! The codimensional operators (paper §4, BRIEF §4): the volume-weighted gradient G of Eq. 4
-//! with the free surface built in, the zero-flux gradient G_N for viscosity and heat, the
+//! The codimensional operators (paper §4; docs/method.md §2): the volume-weighted gradient G
+//! of Eq. 4 with the free surface built in, the zero-flux gradient G_N for viscosity and heat, the
 //! divergence D = −Gᵀ, the particle↔DOF transfers with a PIC/FLIP blend, and the assembly of
 //! the Poisson-type matrices Gᵀ M G.
 

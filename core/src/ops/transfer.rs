@@ -1,4 +1,4 @@
-//! Particle ↔ DOF transfers (BRIEF §4.4) with the PIC/FLIP blend of Zhu & Bridson 2005
+//! Particle ↔ DOF transfers (docs/method.md §2) with the PIC/FLIP blend of Zhu & Bridson 2005
 //! (paper §4: "the results are interpolated back to the particles using the PIC-FLIP scheme").
 //!
 //! - particle → DOF: a tet DOF takes its particle's value; a triangle DOF the λ-weighted mean

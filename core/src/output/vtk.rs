@@ -2,7 +2,8 @@
 //! droplets as cells, with per-particle codimension, thickness, viscosity, shear rate,
 //! velocity and temperature, and per-cell codimension (0 tet, 1 triangle, 2 segment,
 //! 3 point) with the paper's colours (green tets, blue triangles, red segments, white
-//! droplets) for colouring by codimension.
+//! droplets) for colouring by codimension. Channel arrays are named by their labels
+//! (`pigment_ultramarine`). ParaView and meshio both read the files.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -65,8 +66,10 @@ pub fn vtk_string(sim: &Simulation) -> String {
         }
     }
     // The paper's colours for codimensions (Figure 3): green tets, blue triangles, red
-    // segments; droplets white.
-    let _ = writeln!(s, "COLOR_SCALARS codimension_color 3");
+    // segments; droplets white. An RGB array in [0, 1] (ParaView: colour by it with "Map
+    // Scalars" off), written as SCALARS with three components rather than COLOR_SCALARS,
+    // which meshio misreads in ASCII files.
+    let _ = writeln!(s, "SCALARS codimension_color float 3\nLOOKUP_TABLE default");
     for (k, rgb) in [
         (c.tets.len(), "0 1 0"),
         (c.tris.len(), "0 0 1"),
@@ -94,11 +97,15 @@ pub fn vtk_string(sim: &Simulation) -> String {
     scalar(&mut s, "temperature", &p.temperature);
     scalar(&mut s, "mass", &p.mass);
     // Per-particle channels (pigment concentrations...), one scalar array per component:
-    // `<channel>_<k>`.
+    // `<channel>_<label>` (`pigment_ultramarine`), numbered where the channel has no labels.
     for ch in &p.channels {
         for k in 0..ch.width {
             let col: Vec<f64> = (0..p.len()).map(|i| ch.data[i * ch.width + k]).collect();
-            scalar(&mut s, &format!("{}_{k}", ch.name), &col);
+            scalar(
+                &mut s,
+                &array_name(&format!("{}_{}", ch.name, ch.label(k))),
+                &col,
+            );
         }
     }
     let _ = writeln!(s, "SCALARS material int 1\nLOOKUP_TABLE default");
@@ -110,6 +117,13 @@ pub fn vtk_string(sim: &Simulation) -> String {
         let _ = writeln!(s, "{:e} {:e} {:e}", v.x, v.y, v.z);
     }
     s
+}
+
+/// A legacy-VTK array name: the format splits on whitespace, so spaces become `_`.
+fn array_name(name: &str) -> String {
+    name.chars()
+        .map(|c| if c.is_whitespace() { '_' } else { c })
+        .collect()
 }
 
 /// Writes the state to `path` atomically.

@@ -13,7 +13,7 @@ fn default_friction() -> f64 {
     0.5
 }
 
-/// Default viscosity clamp `[1e-5, 1e9]` Pa·s (brief §6.1: clamp μ to `[μ_min, μ_max]`).
+/// Default viscosity clamp `[1e-5, 1e9]` Pa·s (docs/method.md §3).
 pub const DEFAULT_VISCOSITY_CLAMP: (f64, f64) = (1.0e-5, 1.0e9);
 
 fn default_clamp() -> (f64, f64) {
@@ -59,7 +59,7 @@ pub struct Material {
     /// paper §7 (see `crate::contact::friction_coefficient`). Default 0.5.
     #[serde(default = "default_friction")]
     pub friction: f64,
-    /// `(min, max)` clamp applied to the final viscosity, Pa·s (brief §6.1). `max` may be
+    /// `(min, max)` clamp applied to the final viscosity, Pa·s (docs/method.md §3). `max` may be
     /// `+inf`. Default [`DEFAULT_VISCOSITY_CLAMP`].
     #[serde(default = "default_clamp")]
     pub viscosity_clamp: (f64, f64),
@@ -92,7 +92,7 @@ impl Material {
     }
 
     /// Dynamic viscosity (Pa·s) at a shear rate (paper convention, 1/s) and temperature `T`:
-    /// `clamp(μ_law(γ̇) · e^{−cT}, min, max)` (paper §3; clamp per brief §6.1).
+    /// `clamp(μ_law(γ̇) · e^{−cT}, min, max)` (paper §3; clamp per docs/method.md §3).
     ///
     /// With `temperature_coefficient == 0` the temperature is ignored entirely (so a NaN or
     /// infinite temperature field does not matter). A NaN shear rate (or temperature, when

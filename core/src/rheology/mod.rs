@@ -17,7 +17,7 @@
 //! Every example in the paper's §10 lists μ∞ > μ0, which contradicts the paper's own text
 //! (thinning needs μ∞ < μ0) and, for the brush paint (μ0 = 2, μ∞ = 40, n = 4), gives a negative
 //! viscosity above γ̇ ≈ 0.017 1/s. The self-consistent reading swaps μ0 and μ∞ and reads the
-//! brush's n = 4 as n = 0.4 (implementer's brief §6.2, verification notes §0). The [`preset`]s
+//! brush's n = 4 as n = 0.4 (docs/method.md §3). The [`preset`]s
 //! use the consistent values, [`Material::validate`] rejects parameter sets that give μ ≤ 0
 //! anywhere on γ̇ ∈ [0, ∞), and warns when a declared behaviour disagrees with the curve.
 //!

@@ -25,9 +25,9 @@ pub fn preset_names() -> &'static [&'static str] {
 ///
 /// The five paper materials (§10) use the **self-consistent** parameters: μ0 and μ∞ swapped
 /// relative to the printed values, and the brush paint's n = 4 read as n = 0.4 (see the module
-/// docs' table and brief §6.2). Shear rates are in the paper's convention (its parameters were
-/// used with its own γ̇), so no conversion is applied. The paper gives no densities; values are
-/// typical ones (1000 kg/m³ where nothing better is known).
+/// docs' table and docs/method.md §3). Shear rates are in the paper's convention (its
+/// parameters were used with its own γ̇), so no conversion is applied. The paper gives no
+/// densities; values are typical ones (1000 kg/m³ where nothing better is known).
 ///
 /// * `mayonnaise` — Bingham μ0 = 1e3, μ∞ = 1, γ̇c = 1, q = 2; ρ ≈ 920 kg/m³ (oil-in-water
 ///   emulsion, mostly oil).

@@ -133,7 +133,7 @@ fn rejects_the_papers_printed_brush_paint() {
     assert!(msg.contains("mu0=2 < mu_inf=40 and n=4"), "{msg}");
     assert!(msg.contains("above shear rate 0.017 1/s"), "{msg}");
     assert!(msg.contains("misprint of 0.4"), "{msg}");
-    // The brief's arithmetic: mu(1) = 40 - 38 * 8 < 0.
+    // The printed values' arithmetic (docs/method.md §3): mu(1) = 40 - 38 * 8 < 0.
     assert!(close(m.law.viscosity(1.0), 40.0 - 38.0 * 8.0, 1e-14));
     // A generic swapped thickening set gets the generic hint.
     let msg2 = cy(1.0, 3.0, 1.0, 2.0, 1.5)

@@ -172,7 +172,7 @@ impl ViscosityLaw {
                     let paper_brush = mu0 == 2.0 && mu_inf == 40.0 && n == 4.0;
                     let hint = if paper_brush {
                         "the paper's §10 values have mu0 and mu_inf swapped and n=4 is a misprint of 0.4 \
-                         (see the rheology module docs / brief §6.2); use mu0=40, mu_inf=2, n=0.4"
+                         (see docs/method.md §3); use mu0=40, mu_inf=2, n=0.4"
                             .to_string()
                     } else {
                         "for thickening (n > 1) mu0 must exceed mu_inf; did you swap mu0 and mu_inf, or mean \

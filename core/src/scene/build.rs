@@ -1,4 +1,4 @@
-//! Initial shapes: tet blocks and balls, triangle sheets, segment filaments (BRIEF §2).
+//! Initial shapes: tet blocks and balls, triangle sheets, segment filaments (docs/method.md §1).
 //! Each particle's mass is ρ times its rest control volume (Eq. 4), so the thickness update
 //! reproduces the initial thickness exactly.
 

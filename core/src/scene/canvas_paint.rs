@@ -32,8 +32,8 @@
 //! does not have one.)
 //!
 //! **Masses.** Every particle's mass is ρ times its rest control volume (Eq. 4): ρ·ΣV_t/4 over
-//! its tets, or ρ·λ·ΣA_f/3 over its triangles, so the thickness update (BRIEF §3.3) gives back
-//! exactly the thickness λ and Σ m = ρ × (measured volume).
+//! its tets, or ρ·λ·ΣA_f/3 over its triangles, so the thickness update (docs/method.md §1)
+//! gives back exactly the thickness λ and Σ m = ρ × (measured volume).
 //!
 //! **Spacing.** Sheets are meshed at `spacing` (default: the caller's `default_spacing`); a
 //! glob's lattice has `cells` cubes per diameter (default round(2·radius/default_spacing),

@@ -47,6 +47,10 @@ pub struct RemeshSpec {
     /// [`RemeshSettings::metric`]): `[1, 1, 4]` meshes a thin layer with tets 4 times wider
     /// than high. Length scales are meshing-space lengths.
     pub metric: Option<[f64; 3]>,
+    /// Keep a thin volume a volume (default false; see
+    /// [`RemeshSettings::collapse_embedded_slivers`]).
+    #[serde(default)]
+    pub collapse_embedded_slivers: bool,
 }
 
 fn yes() -> bool {
@@ -180,6 +184,7 @@ impl RemeshSpec {
         };
         let s = RemeshSettings {
             metric: self.metric(file)?,
+            collapse_embedded_slivers: self.collapse_embedded_slivers,
             ..s
         };
         let sheet = check(file, "sheet_factor", self.sheet_factor, 0.01, 100.0)?.unwrap_or(1.0);

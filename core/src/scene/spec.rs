@@ -31,6 +31,12 @@ pub enum SceneError {
     },
 }
 
+/// The largest coordinate or size a scene may hold (m): furrow simulates paint, not
+/// landscapes.
+pub const MAX_EXTENT: f64 = 100.0;
+/// The largest initial speed of a shape (m/s).
+pub const MAX_SPEED: f64 = 1e3;
+
 /// `[simulation]`.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -92,16 +98,16 @@ fn d_frame() -> f64 {
     0.05
 }
 fn d_cfl() -> f64 {
-    2.0
+    Settings::default().cfl
 }
 fn d_max_dt() -> f64 {
-    0.01
+    Settings::default().max_dt
 }
 fn d_gravity() -> [f64; 3] {
-    [0.0, 0.0, -9.81]
+    Settings::default().gravity.to_array()
 }
 fn d_flip() -> f64 {
-    0.95
+    Settings::default().flip
 }
 fn d_solver() -> String {
     "iterative".into()
@@ -110,25 +116,25 @@ fn d_precond() -> String {
     "ic0".into()
 }
 fn d_tol() -> f64 {
-    1e-6
+    Settings::default().solver.relative_tolerance
 }
 fn d_precond_reuse() -> u32 {
-    5
+    Settings::default().preconditioner_reuse
 }
 fn d_maxit() -> usize {
-    2000
+    Settings::default().solver.max_iterations
 }
 fn d_min_thickness() -> f64 {
-    1e-7
+    Settings::default().min_thickness
 }
 fn d_mu_ref() -> f64 {
-    1.0
+    Settings::default().contact.mu_ref
 }
 fn d_volume_correction() -> f64 {
-    1.0
+    Settings::default().volume_correction
 }
 fn d_max_friction() -> f64 {
-    1e6
+    Settings::default().contact.max_friction
 }
 
 /// `[[materials]]`: a preset, or a viscosity law with its parameters.
@@ -662,6 +668,52 @@ impl Scene {
             .map_or(Ok(DVec3::ONE), |r| r.metric(&self.file))
     }
 
+    /// Every position, size and speed of a shape within what a scene can hold
+    /// ([`MAX_EXTENT`], [`MAX_SPEED`]), so that an absurd finite number (`1e308`) is named
+    /// at its key before anything is built or written.
+    fn shape_in_range(&self, key: &str, sh: &ShapeSpec) -> Result<(), SceneError> {
+        let within = |name: String, v: f64, max: f64, unit: &str| {
+            if v.is_finite() && v.abs() <= max {
+                Ok(())
+            } else {
+                Err(self.invalid(
+                    format!("{key}.{name}"),
+                    format!("{v} {unit} is out of range: a scene lies within ±{max} {unit}"),
+                ))
+            }
+        };
+        let vector = |name: &str, v: &Option<[f64; 3]>, max: f64, unit: &str| {
+            v.iter().try_for_each(|v| {
+                (0..3).try_for_each(|i| within(format!("{name}[{i}]"), v[i], max, unit))
+            })
+        };
+        for (name, v) in [
+            ("min", &sh.min),
+            ("max", &sh.max),
+            ("center", &sh.center),
+            ("origin", &sh.origin),
+            ("u", &sh.u),
+            ("v", &sh.v),
+        ] {
+            vector(name, v, MAX_EXTENT, "m")?;
+        }
+        for (j, p) in sh.points.iter().flatten().enumerate() {
+            vector(&format!("points[{j}]"), &Some(*p), MAX_EXTENT, "m")?;
+        }
+        vector("velocity", &Some(sh.velocity), MAX_SPEED, "m/s")?;
+        for (name, v) in [
+            ("radius", sh.radius),
+            ("thickness", sh.thickness),
+            ("length_scale", sh.length_scale),
+            ("canvas_z", sh.canvas_z),
+        ] {
+            if let Some(v) = v {
+                within(name.to_string(), v, MAX_EXTENT, "m")?;
+            }
+        }
+        Ok(())
+    }
+
     fn add_shape(
         &self,
         c: &mut Complex,
@@ -670,6 +722,7 @@ impl Scene {
         sh: &ShapeSpec,
     ) -> Result<(), SceneError> {
         let key = format!("shapes[{k}]");
+        self.shape_in_range(&key, sh)?;
         let mat = materials
             .iter()
             .position(|m| m.name == sh.material)

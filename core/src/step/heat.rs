@@ -1,7 +1,7 @@
 //! Heat (paper §3): `ρ DT/Dt = ∇·(κ∇T)` by backward Euler on the codimensional solver,
 //! `(W_D + Δt Gᵀ diag(κ_n/(ρ_n W_n)) G) T^{n+1} = W_D T^n` with the zero-flux gradient G_N:
 //! free surfaces are insulated. There is no heat capacity in the paper's equation, so the
-//! diffusivity is κ/ρ (VERIFICATION.md §0).
+//! diffusivity is κ/ρ (docs/method.md §5).
 
 use super::solver::Solver;
 use super::{Frame, Simulation, StepError};

@@ -1,4 +1,4 @@
-//! Velocity gradients and shear rates at particles (BRIEF §5.1, §14 Q1).
+//! Velocity gradients and shear rates at particles (docs/method.md §3).
 
 use glam::{DMat3, DVec3};
 
@@ -29,14 +29,14 @@ pub fn as_matrix(rows: &[DVec3; 3]) -> DMat3 {
 }
 
 /// Shear rate of Eq. 1's convention, `γ̇ = ‖∇u + ∇uᵀ‖_F`, measured on the *implied 3-D*
-/// strain rate (BRIEF §14 Q1):
+/// strain rate (docs/method.md §2–3):
 /// - in a tet (codimension 0) J is the full 3-D gradient;
 /// - on a sheet (codimension 1) J is the in-plane gradient; incompressibility makes the
 ///   normal strain rate −tr(D), which adds `(2 tr D)²` to ‖J+Jᵀ‖²;
 /// - on a filament (codimension 2) the axial strain rate ε̇ = t·J t implies lateral rates
 ///   −ε̇/2 in both transverse directions, adding `2 ε̇²`.
 ///
-/// In simple shear u = (γ̇₀ y, 0, 0) this gives √2 γ̇₀ (VERIFICATION.md §0).
+/// In simple shear u = (γ̇₀ y, 0, 0) this gives √2 γ̇₀ (docs/method.md §3).
 pub fn shear_rates(
     c: &Complex,
     inc: &Incidence,

@@ -1,9 +1,9 @@
-//! Pressure projection (paper §4: `∇·(Δt/ρ ∇p) = ∇·u`, `u ← u − Δt/ρ ∇p`; BRIEF §4.5).
+//! Pressure projection (paper §4: `∇·(Δt/ρ ∇p) = ∇·u`, `u ← u − Δt/ρ ∇p`; docs/method.md §2).
 //!
 //! With `q = Δt p/ρ` and the weak gradient G of Eq. 4:
 //! `(C + Gᵀ W⁻¹ G) q = Gᵀ v*`, `v ← v* − W⁻¹ G q`.
 //!
-//! **How codimensional DOFs enter (BRIEF §14 Q1, our decision).** Tet-vertex DOFs are
+//! **How codimensional DOFs enter (docs/method.md §2).** Tet-vertex DOFs are
 //! incompressible (C = 0). A free triangle or segment is a slab or tube of 3-D incompressible
 //! fluid whose thickness λ is free to change, so its in-plane (axial) divergence is *not*
 //! forbidden: thinning takes it up. What the stress-free faces do imply is an extra membrane
@@ -15,7 +15,7 @@
 //! filaments. As μ → ∞ a sheet becomes area-preserving (the literal reading); an inviscid
 //! sheet feels no pressure.
 //!
-//! Contact (BRIEF §4.5): a sliding particle keeps the solid's normal velocity
+//! Contact (docs/method.md §2): a sliding particle keeps the solid's normal velocity
 //! (`W⁻¹ → W⁻¹(I − n nᵀ)`), a stuck one is not moved by pressure (`W⁻¹ → 0`).
 
 use glam::{DMat3, DVec3};
@@ -109,7 +109,7 @@ pub fn project_with_target(
         }
     }
     // The diagonal of Gᵀ M G, known before assembly. Equal-order (P1–P1) tets leave near-null
-    // pressure modes that do not move the velocity (G q ≈ 0, BRIEF §4.5); a relative 1e-9 of
+    // pressure modes that do not move the velocity (G q ≈ 0, docs/method.md §2); a relative 1e-9 of
     // it on tet DOFs makes the matrix definite so the direct path factors it, at no visible
     // cost to the velocity. A DOF whose particles are all stuck has an empty row: it is
     // pinned to q = 0 like the inviscid codim DOFs.
@@ -174,8 +174,8 @@ pub fn project_with_target(
         }
     }
     nm.eliminate_rhs(&mut rhs, &vec![0.0; n]);
-    let mut q = if sim.warm_pressure.len() == n {
-        sim.warm_pressure.clone()
+    let mut q = if sim.caches.warm_pressure.len() == n {
+        sim.caches.warm_pressure.clone()
     } else {
         vec![0.0; n]
     };
@@ -190,6 +190,6 @@ pub fn project_with_target(
     for (i, v) in sim.complex.particles.v.iter_mut().enumerate() {
         *v -= metric[i] * gq[i];
     }
-    sim.warm_pressure = q;
+    sim.caches.warm_pressure = q;
     Ok(())
 }

@@ -4,6 +4,20 @@
 use super::{Simulation, SolverPath, StepError};
 use crate::solve::{DirectSolver, PcgSolver, SolveReport, SymmetricCsr};
 
+/// What the solves keep from one step to the next: warm starts, preconditioners kept for
+/// reuse and direct factorizations.
+#[derive(Default)]
+pub struct SolveCaches {
+    /// The last pressure solution (the next solve's first guess).
+    pub(super) warm_pressure: Vec<f64>,
+    /// The last viscosity solutions.
+    pub(super) warm: super::viscosity::WarmStarts,
+    /// Direct factorizations, per stage.
+    pub(super) direct: DirectCache,
+    /// Preconditioners kept for reuse, per stage: (stage, preconditioner, times reused).
+    pub(super) preconditioners: Vec<(&'static str, crate::solve::SharedPreconditioner, u32)>,
+}
+
 /// One cached direct factorization per stage (their sparsity patterns differ), so the
 /// symbolic factorization is reused while the topology holds.
 #[derive(Default)]
@@ -55,22 +69,24 @@ impl<'a> Solver<'a> {
         let kind = match sim.settings.solver_path {
             SolverPath::Iterative => {
                 let reuse = sim.settings.preconditioner_reuse;
-                let cached = sim.precond_cache.iter().position(|c| c.0 == stage);
+                let cached = sim.caches.preconditioners.iter().position(|c| c.0 == stage);
                 let pcg = match cached {
                     Some(k)
-                        if sim.precond_cache[k].2 < reuse && sim.precond_cache[k].1.matches(a) =>
+                        if sim.caches.preconditioners[k].2 < reuse
+                            && sim.caches.preconditioners[k].1.matches(a) =>
                     {
-                        sim.precond_cache[k].2 += 1;
+                        sim.caches.preconditioners[k].2 += 1;
                         reused = true;
-                        PcgSolver::with_shared(a, settings, &sim.precond_cache[k].1).map_err(err)?
+                        PcgSolver::with_shared(a, settings, &sim.caches.preconditioners[k].1)
+                            .map_err(err)?
                     }
                     _ => {
                         let pcg = PcgSolver::new(a, settings).map_err(err)?;
                         if reuse > 0 {
                             if let Some(k) = cached {
-                                sim.precond_cache.swap_remove(k);
+                                sim.caches.preconditioners.swap_remove(k);
                             }
-                            sim.precond_cache.push((stage, pcg.share(), 0));
+                            sim.caches.preconditioners.push((stage, pcg.share(), 0));
                         }
                         pcg
                     }
@@ -78,9 +94,9 @@ impl<'a> Solver<'a> {
                 Kind::Iterative(pcg)
             }
             SolverPath::Direct => {
-                let pos = sim.direct.solvers.iter().position(|s| s.0 == stage);
+                let pos = sim.caches.direct.solvers.iter().position(|s| s.0 == stage);
                 let mut d = match pos {
-                    Some(k) => sim.direct.solvers.swap_remove(k).1,
+                    Some(k) => sim.caches.direct.solvers.swap_remove(k).1,
                     None => DirectSolver::new(),
                 };
                 d.factor(a).map_err(err)?;
@@ -143,12 +159,16 @@ impl<'a> Solver<'a> {
     /// Returns a direct factorization to the cache for reuse next step.
     pub fn finish(self, sim: &mut Simulation) {
         if let Some(p) = self.rebuilt
-            && let Some(k) = sim.precond_cache.iter().position(|c| c.0 == self.stage)
+            && let Some(k) = sim
+                .caches
+                .preconditioners
+                .iter()
+                .position(|c| c.0 == self.stage)
         {
-            sim.precond_cache[k] = (self.stage, p, 0);
+            sim.caches.preconditioners[k] = (self.stage, p, 0);
         }
         if let Kind::Direct(d) = self.kind {
-            sim.direct.solvers.push((self.stage, d));
+            sim.caches.direct.solvers.push((self.stage, d));
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Viscosity: the rheology update (paper §3, Eqs. 2–3) and the semi-implicit viscous step of
 //! paper §5 (Rasmussen et al. 2004 split): explicit `∇·(μ∇uᵀ)`, then Eq. 6,
 //! `(W + Δt/ρ Gᵀ Ŵ⁻¹ G) u** = W u*` with `Ŵ⁻¹ = diag(μ_n/W_n)` on the zero-flux gradient
-//! G_N and DOF volumes W_D (BRIEF §5.3) for sheets and filaments; in tets the whole
+//! G_N and DOF volumes W_D (docs/method.md §4) for sheets and filaments; in tets the whole
 //! symmetric stress is implicit instead (`ops::viscous_stress`), and the three components
 //! are solved together.
 
@@ -257,7 +257,7 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
     let p = &sim.complex.particles;
     let rho_dof = frame.transfer.to_dofs(&p.density);
 
-    // Explicit part: σ_i = μ_i J_iᵀ, f_{k,m} = −Σ_i g^N_{i,m} · σ_i[k,:] (BRIEF §5.2).
+    // Explicit part: σ_i = μ_i J_iᵀ, f_{k,m} = −Σ_i g^N_{i,m} · σ_i[k,:] (docs/method.md §4).
     let inc = &sim.topology.incidence;
     let mut u_star = u_old.clone();
     let has_codim = !sim.complex.tris.is_empty() || !sim.complex.segs.is_empty();
@@ -337,8 +337,8 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
     let mut x: Vec<f64> = (0..3 * n_dofs)
         .map(|r| {
             let (d, k) = (r / 3, r % 3);
-            if sim.warm.velocity[k].len() == n_dofs {
-                sim.warm.velocity[k][d]
+            if sim.caches.warm.velocity[k].len() == n_dofs {
+                sim.caches.warm.velocity[k][d]
             } else {
                 u_star[k][d]
             }
@@ -367,6 +367,6 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
             pm.v[i] = *velocity;
         }
     }
-    sim.warm.velocity = u_new;
+    sim.caches.warm.velocity = u_new;
     Ok(())
 }

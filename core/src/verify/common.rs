@@ -7,9 +7,12 @@ use crate::contact::{ContactSettings, Solid};
 use crate::rheology::{Material, ViscosityLaw};
 use crate::scene::build::ShapeAttributes;
 use crate::solve::{PreconditionerKind, SolveSettings};
-use crate::step::{Settings, Simulation, SolverPath};
+use crate::step::{Settings, Simulation};
 
-/// Settings for a verification run: no gravity, pure FLIP, tight solves.
+/// Settings for a verification run: no gravity, pure FLIP (a closed form is measured
+/// without the PIC blend's damping), tight solves with every preconditioner rebuilt every
+/// step, no CFL limit but `max_dt`, friction clamped only far above any case's coefficient;
+/// the rest as [`Settings::default`].
 pub fn settings(max_dt: f64) -> Settings {
     Settings {
         gravity: DVec3::ZERO,
@@ -22,18 +25,14 @@ pub fn settings(max_dt: f64) -> Settings {
             preconditioner: PreconditionerKind::IncompleteCholesky,
             ..SolveSettings::default()
         },
-        solver_path: SolverPath::Iterative,
         min_thickness: 1e-9,
-        volume_correction: 1.0,
-        // Verification rebuilds every preconditioner every step (the recorded figures).
         preconditioner_reuse: 0,
         contact: ContactSettings {
             margin: 0.0,
             mu_ref: 1.0,
             max_friction: 1e9,
         },
-        remesh: None,
-        length_scale: None,
+        ..Settings::default()
     }
 }
 

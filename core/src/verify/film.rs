@@ -1,8 +1,8 @@
-//! Steady films down an incline (VERIFICATION.md §2): a periodic layer of tets on a no-slip
-//! plane under tilted gravity, run to steady state; the particle velocities are compared with
-//! the steady profile (Newtonian: Nusselt; Bingham: the Beverly–Tanner closed form through
-//! [`super::profile`]; Carreau–Yasuda: the numerically integrated profile). Relative L2 error
-//! floor 2 %.
+//! Steady films down an incline (docs/verification.md, film cases): a periodic layer of tets
+//! on a no-slip plane under tilted gravity, run to steady state; the particle velocities are
+//! compared with the steady profile (Newtonian: Nusselt; Bingham: the Beverly–Tanner closed
+//! form through [`super::profile`]; Carreau–Yasuda: the numerically integrated profile).
+//! Relative L2 error floor 2 %.
 
 use glam::DVec3;
 

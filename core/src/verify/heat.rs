@@ -1,7 +1,7 @@
-//! Heat-mode decay in every codimension (VERIFICATION.md §4): a mode T = 1 + A cos(k·x)
-//! decays by backward Euler as 1/(1 + Δt κ λ_h/ρ) per step; a consistent operator has
-//! λ_h → k² as the mesh is refined. The case reports the relative eigenvalue error at three
-//! or more resolutions and the observed order of convergence (floor 1.8).
+//! Heat-mode decay in every codimension (docs/verification.md, heat cases): a mode
+//! T = 1 + A cos(k·x) decays by backward Euler as 1/(1 + Δt κ λ_h/ρ) per step; a consistent
+//! operator has λ_h → k² as the mesh is refined. The case reports the relative eigenvalue
+//! error at three or more resolutions and the observed order of convergence (floor 1.8).
 
 use std::f64::consts::PI;
 

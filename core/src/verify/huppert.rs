@@ -1,4 +1,4 @@
-//! Viscous drop spreading on the canvas (Huppert 1982; VERIFICATION.md §3).
+//! Viscous drop spreading on the canvas (Huppert 1982; docs/verification.md, `huppert`).
 //!
 //! A Newtonian puddle on a no-slip plane, started *on* the similarity solution
 //! h(r, t0) = (V/r_N²)(4/(3π))(1 − r²/r_N²)^(1/3) with r_N(t0) = R0, is run while the fixed
@@ -15,7 +15,7 @@ use super::CaseResult;
 use super::common::{self, attr, fit_line, newtonian};
 use super::film::canvas;
 use crate::complex::Domain;
-use crate::contact::{Solid, SolidShape};
+use crate::contact::Solid;
 use crate::scene::build;
 
 const RHO: f64 = 1000.0;
@@ -60,12 +60,8 @@ fn profile_of(r0: f64) -> impl Fn(f64) -> f64 {
     move |r: f64| H0 * (1.0 - (r / r0).powi(2)).max(0.0).powf(1.0 / 3.0)
 }
 
-fn profile(r: f64) -> f64 {
-    profile_of(R0)(r)
-}
-
-/// The Huppert scene: a puddle on the similarity profile at `t = t0`, and `t0` itself.
-/// With `cfl = None` Δt is capped at t0/50; with `Some(c)` at `t_factor · t0`.
+/// The Huppert scene: a puddle of radius R0 on the similarity profile at `t = t0`, and
+/// `t0` itself. With `cfl = None` Δt is capped at t0/50; with `Some(c)` at `t_factor · t0`.
 pub fn huppert_simulation(
     cells: usize,
     layers: usize,
@@ -73,47 +69,25 @@ pub fn huppert_simulation(
     cfl: Option<f64>,
     remesh: Option<crate::mesh::RemeshSettings>,
 ) -> (crate::step::Simulation, f64) {
-    huppert_simulation_of(R0, cells, layers, t_factor, cfl, remesh)
-}
-
-/// [`huppert_simulation`] for a puddle of radius `r0` at t0 (centre height H0).
-pub fn huppert_simulation_of(
-    r0: f64,
-    cells: usize,
-    layers: usize,
-    t_factor: f64,
-    cfl: Option<f64>,
-    remesh: Option<crate::mesh::RemeshSettings>,
-) -> (crate::step::Simulation, f64) {
     let mut c = common::complex(Domain::OPEN);
-    let dx = 2.0 * r0 / cells as f64;
+    let dx = 2.0 * R0 / cells as f64;
     build::add_tet_puddle(
         &mut c,
-        r0,
+        R0,
         cells,
         layers,
-        &profile_of(r0),
+        &profile_of(R0),
         RIM_CLAMP * H0,
         attr(RHO, crate::scene::spec::LATTICE_H * dx),
     );
-    puddle_simulation(c, 1e-6 * dx, vec![canvas()], t_factor, cfl, remesh, r0)
+    puddle_simulation(c, 1e-6 * dx, vec![canvas()], t_factor, cfl, remesh, R0)
 }
 
 /// The whole puddle of radius `r0` (centre height H0), `layers` layers of H0/`layers` at
-/// the centre on columns `stretch` times as wide, with no symmetry planes. Remeshing, if
-/// on, measures in the meshing space (1, 1, `stretch`) (see
-/// [`crate::mesh::RemeshSettings::metric`]), where these cells are cubes: 1 is isotropic.
-pub fn huppert_disk_simulation(
-    r0: f64,
-    layers: usize,
-    stretch: f64,
-    remesh: Option<crate::mesh::RemeshSettings>,
-) -> (crate::step::Simulation, f64) {
-    huppert_disk_simulation_slip(r0, layers, stretch, remesh, None)
-}
-
-/// [`huppert_disk_simulation`] on a canvas of Navier slip length `slip` (m;
-/// [`Solid::with_navier_slip`]) instead of a no-slip one when `slip` is given.
+/// the centre on columns `stretch` times as wide, with no symmetry planes, on a canvas of
+/// Navier slip length `slip` (m; [`Solid::with_navier_slip`]) when given, else no-slip.
+/// Remeshing, if on, measures in the meshing space (1, 1, `stretch`) (see
+/// [`crate::mesh::RemeshSettings::metric`]), where these cells are cubes.
 pub fn huppert_disk_simulation_slip(
     r0: f64,
     layers: usize,
@@ -145,48 +119,7 @@ pub fn huppert_disk_simulation_slip(
     puddle_simulation(c, PUSHED_MARGIN * dz, vec![floor], 8.0, None, remesh, r0)
 }
 
-/// The quarter x, y ≥ 0 of the Huppert puddle on a lattice of cubes (`layers` at the
-/// centre, so the cells are H0/layers on a side and the mesh is isotropic where the
-/// remesher's length scale asks for it), between frictionless symmetry planes x = 0 and
-/// y = 0 (an earlier try at `huppert-remeshed`, which the remesher stops: it takes the
-/// planes for free surface). Δt is capped at t0/50.
-pub fn huppert_quarter_simulation(
-    layers: usize,
-    remesh: Option<crate::mesh::RemeshSettings>,
-) -> (crate::step::Simulation, f64) {
-    let mut c = common::complex(Domain::OPEN);
-    let dx = H0 / layers as f64;
-    let cells = (R0 / dx).ceil() as usize;
-    build::add_tet_quarter_puddle(
-        &mut c,
-        cells as f64 * dx,
-        cells,
-        layers,
-        &profile,
-        RIM_CLAMP * H0,
-        attr(RHO, crate::scene::spec::LATTICE_H * dx),
-    );
-    let plane = |name: &str, normal: DVec3| {
-        Solid::new(
-            name,
-            SolidShape::Plane {
-                normal,
-                offset: 0.0,
-            },
-        )
-        .with_friction_scale(0.0)
-        .with_viscous_wall()
-    };
-    let solids = vec![
-        canvas(),
-        plane("symmetry x = 0", DVec3::X),
-        plane("symmetry y = 0", DVec3::Y),
-    ];
-    puddle_simulation(c, PUSHED_MARGIN * dx, solids, 8.0, None, remesh, R0)
-}
-
-/// Contact margin, as a fraction of the cell size, of the puddles that remesh or touch
-/// symmetry planes. A particle pushed back out of a solid (the canvas, under a remeshed rim;
+/// Contact margin, as a fraction of the cell size, of the puddles that remesh. A particle pushed back out of a solid (the canvas, under a remeshed rim;
 /// a plane) sits `contact::SURFACE_EPSILON` = 1e-9 m off it, above the fixed-topology
 /// margin of 1e-6 dx (5e-10 m at 0.5 mm cells): it would be free the next step and fall in
 /// again every step.
@@ -229,68 +162,19 @@ pub fn run_huppert(
     t_factor: f64,
     cfl: Option<f64>,
 ) -> Result<HuppertRun, String> {
-    run_huppert_with(cells, layers, t_factor, cfl, None)
+    let (sim, t0) = huppert_simulation(cells, layers, t_factor, cfl, None);
+    run_puddle(sim, t0, t_factor, true)
 }
 
-/// [`run_huppert`] with adaptive remeshing: the run is not stopped by tet quality, since the
-/// remesher keeps it.
-pub fn run_huppert_with(
-    cells: usize,
-    layers: usize,
-    t_factor: f64,
-    cfl: Option<f64>,
-    remesh: Option<crate::mesh::RemeshSettings>,
-) -> Result<HuppertRun, String> {
-    let remeshed = remesh.is_some();
-    let (sim, t0) = huppert_simulation(cells, layers, t_factor, cfl, remesh);
-    run_puddle(sim, t0, t_factor, 1.0, !remeshed)
-}
-
-/// The isotropic quarter puddle of [`huppert_quarter_simulation`] with `layers` layers, remeshed, to `t_factor` t0.
-pub fn run_huppert_remeshed(
-    layers: usize,
-    t_factor: f64,
-    remesh: crate::mesh::RemeshSettings,
-) -> Result<HuppertRun, String> {
-    let (sim, t0) = huppert_quarter_simulation(layers, Some(remesh));
-    run_puddle(sim, t0, t_factor, 4.0, false)
-}
-
-/// A Huppert fit on the whole isotropic puddle of [`huppert_disk_simulation`].
-pub fn run_huppert_disk(
-    r0: f64,
-    layers: usize,
-    stretch: f64,
-    t_factor: f64,
-    remesh: Option<crate::mesh::RemeshSettings>,
-) -> Result<HuppertRun, String> {
-    let remeshed = remesh.is_some();
-    let (sim, t0) = huppert_disk_simulation(r0, layers, stretch, remesh);
-    run_puddle(sim, t0, t_factor, 1.0, !remeshed)
-}
-
-/// A fixed-topology Huppert fit of [`huppert_simulation_of`] (radius `r0`).
-pub fn run_huppert_of(
-    r0: f64,
-    cells: usize,
-    layers: usize,
-    t_factor: f64,
-) -> Result<HuppertRun, String> {
-    let (sim, t0) = huppert_simulation_of(r0, cells, layers, t_factor, None, None);
-    run_puddle(sim, t0, t_factor, 1.0, true)
-}
-
-/// Steps a puddle scene from t0 to `t_factor` t0 and fits the spreading law. `symmetry` is
-/// the whole puddle's volume over the simulated part's (4 for a quarter); with
+/// Steps a puddle scene from t0 to `t_factor` t0 and fits the spreading law; with
 /// `stop_on_quality` the run ends when a tet has lost 80 % of its volume (fixed topology).
 fn run_puddle(
     sim: crate::step::Simulation,
     t0: f64,
     t_factor: f64,
-    symmetry: f64,
     stop_on_quality: bool,
 ) -> Result<HuppertRun, String> {
-    run_puddle_growing(sim, t0, t_factor, symmetry, stop_on_quality, None)
+    run_puddle_growing(sim, t0, t_factor, stop_on_quality, None)
 }
 
 /// [`run_puddle`]; with `grow_stretch = Some(s0)` the meshing metric's vertical stretch
@@ -300,13 +184,12 @@ fn run_puddle_growing(
     mut sim: crate::step::Simulation,
     t0: f64,
     t_factor: f64,
-    symmetry: f64,
     stop_on_quality: bool,
     grow_stretch: Option<f64>,
 ) -> Result<HuppertRun, String> {
     let nu = MU / RHO;
     let v0 = sim.volume().map_err(|e| e.to_string())?;
-    let volume = symmetry * v0;
+    let volume = v0;
     let mut ts = Vec::new();
     let mut rs = Vec::new();
     let mut front = Vec::new();
@@ -444,14 +327,14 @@ pub fn run_huppert_remeshed_disk(
         Some(remeshed_settings()),
         slip,
     );
-    run_puddle_growing(sim, t0, t_factor, 1.0, false, Some(REMESHED_STRETCH))
+    run_puddle_growing(sim, t0, t_factor, false, Some(REMESHED_STRETCH))
 }
 
 /// The same puddle on its fixed topology, run until a tet has lost 80 % of its volume
 /// (the `huppert` rule); its `end` is how far the fixed topology allows.
 pub fn fixed_topology_run(layers: usize, slip: Option<f64>) -> Result<HuppertRun, String> {
     let (sim, t0) = huppert_disk_simulation_slip(R0, layers, REMESHED_STRETCH, None, slip);
-    run_puddle(sim, t0, 8.0, 1.0, true)
+    run_puddle(sim, t0, 8.0, true)
 }
 
 /// `huppert-remeshed`: the Huppert puddle with adaptive remeshing, run four times longer
@@ -460,7 +343,7 @@ pub fn fixed_topology_run(layers: usize, slip: Option<f64>) -> Result<HuppertRun
 pub fn huppert_remeshed(_quick: bool) -> Vec<CaseResult> {
     // The baseline is the Huppert problem as posed, on a no-slip canvas: the same puddle on
     // its fixed topology. (With the slip it runs on, but its spreading exponent climbs to
-    // 0.136 over 2.2–5 t0 as its coarse rim slides away; see the README.)
+    // 0.136 over 2.2–5 t0 as its coarse rim slides away; see docs/verification.md.)
     let runs = || -> Result<(f64, HuppertRun), String> {
         let fixed = fixed_topology_run(REMESHED_LAYERS, None)?;
         let run = run_huppert_remeshed_disk(REMESHED_LAYERS, REMESHED_END, Some(REMESHED_SLIP))?;

@@ -1,4 +1,4 @@
-//! Closed-form verification cases (`furrow verify`, VERIFICATION.md). Each case builds its
+//! Closed-form verification cases (`furrow verify`, docs/verification.md). Each case builds its
 //! own small scene, runs it, and measures an error against a tolerance; `quick` variants run
 //! in the cargo test suite, so CI enforces them.
 
@@ -64,7 +64,8 @@ pub struct Case {
     pub run: fn(bool) -> Vec<CaseResult>,
 }
 
-/// Every case, in the order `furrow verify` runs them.
+/// The simulator's cases, in the order `furrow verify` runs them (the brushes' follow, in
+/// `furrow_brushes::verify::registry`).
 pub const CASES: &[Case] = &[
     Case {
         name: "heat-tet",
@@ -135,20 +136,3 @@ pub const CASES: &[Case] = &[
         run: friction::case,
     },
 ];
-
-/// Runs the named case (or all when `None`).
-pub fn run(name: Option<&str>, quick: bool) -> Result<Vec<CaseResult>, String> {
-    match name {
-        None => Ok(CASES.iter().flat_map(|c| (c.run)(quick)).collect()),
-        Some(n) => CASES
-            .iter()
-            .find(|c| c.name == n)
-            .map(|c| (c.run)(quick))
-            .ok_or_else(|| {
-                format!(
-                    "unknown case '{n}'; known cases: {}",
-                    CASES.iter().map(|c| c.name).collect::<Vec<_>>().join(", ")
-                )
-            }),
-    }
-}

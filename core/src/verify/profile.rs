@@ -1,7 +1,7 @@
-//! Steady film profiles down an incline (VERIFICATION.md §2) for any viscosity law, by
-//! integrating du/dy = s(τ(y)) with τ(y) = G(h − y) and s the engineering shear rate that
+//! Steady film profiles down an incline (docs/verification.md, film cases) for any viscosity
+//! law, by integrating du/dy = s(τ(y)) with τ(y) = G(h − y) and s the engineering shear rate that
 //! solves τ = μ(γ̇) s, where γ̇ = √2 s is the paper's shear rate of a simple shear
-//! (VERIFICATION.md §0). Used for Carreau–Yasuda (no closed form) and checked against the
+//! (docs/method.md §3). Used for Carreau–Yasuda (no closed form) and checked against the
 //! closed forms for Newtonian and Beverly–Tanner (q = 1) films.
 
 use crate::rheology::ViscosityLaw;
@@ -68,8 +68,8 @@ mod tests {
 
     #[test]
     fn bingham_profile_matches_beverly_tanner_closed_form() {
-        // VERIFICATION.md §2 with the engineering critical rate s_c = γ̇c/√2 and the
-        // engineering yield stress τ0/√2 (q = 1).
+        // The closed form of docs/verification.md (film-bingham) with the engineering
+        // critical rate s_c = γ̇c/√2 and the engineering yield stress τ0/√2 (q = 1).
         let (g, h, mu0, mu_inf) = (4905.0, 0.01, 200.0, 10.0);
         let sc = g * h / 2.0 / mu0;
         let gamma_c = std::f64::consts::SQRT_2 * sc;

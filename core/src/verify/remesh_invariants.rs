@@ -41,7 +41,7 @@ use crate::complex::volumes::ElementGeometry;
 use crate::complex::{Complex, ControlVolumes, DofMap, Incidence};
 use crate::mesh::editor::MeshEditor;
 use crate::mesh::invariants::{check_complex, check_editor};
-use crate::mesh::{RemeshReport, RemeshSettings, remesh_observed};
+use crate::mesh::{RemeshReport, RemeshSettings, Surroundings, remesh_observed};
 use crate::scene::build::{ShapeAttributes, add_filament, add_sheet, add_tet_ball, add_tet_block};
 
 /// Tolerance on the relative change of Σ m over a pass.
@@ -581,7 +581,7 @@ fn run(seed: u64, tets: bool, steps: usize, speed: f64, st: &mut Stats) {
             prev = (m, q, p.x.clone(), p.v.clone(), p.mass.clone());
         };
         let outcome = catch_unwind(AssertUnwindSafe(|| {
-            remesh_observed(c, &settings, &mut after)
+            remesh_observed(c, &settings, Surroundings::Free, &mut after)
         }));
         st.checks += checks;
         st.mass = st.mass.max(worst_m);

@@ -18,7 +18,7 @@ use crate::complex::volumes::ElementGeometry;
 use crate::complex::{Complex, ControlVolumes, DofMap, Incidence};
 use crate::mesh::invariants::{TetQualityStats, check_complex, tet_quality_stats};
 use crate::mesh::length_scale::LengthScaleRules;
-use crate::mesh::{RemeshReport, RemeshSettings, remesh};
+use crate::mesh::{RemeshReport, RemeshSettings, Surroundings, remesh};
 use crate::scene::build::{ShapeAttributes, add_tet_ball};
 
 /// Σ W_n after the thickness update (m³), as the simulator measures volume.
@@ -174,8 +174,10 @@ pub fn run_soak_reporting(
                 let inc = Incidence::new(&c);
                 rules.apply(&mut c, &inc, &[], t);
                 let taken = std::mem::take(&mut c);
-                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| remesh(taken, &settings)))
-                    .ok()
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    remesh(taken, &settings, Surroundings::Free)
+                }))
+                .ok()
             } else {
                 None
             };

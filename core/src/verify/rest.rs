@@ -1,5 +1,6 @@
-//! Invariants (VERIFICATION.md §7): a fluid at rest on the canvas stays at rest; a rigid
-//! translation feels no viscosity; mass is exact and volume drifts ≤ 0.1 % over a run.
+//! Invariants (docs/verification.md, `rest` and `conservation`): a fluid at rest on the
+//! canvas stays at rest; a rigid translation feels no viscosity; mass is exact and volume
+//! drifts ≤ 0.1 % over a run.
 
 use glam::DVec3;
 

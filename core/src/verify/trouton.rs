@@ -1,4 +1,4 @@
-//! Extensional viscosity of filaments and sheets (VERIFICATION.md §6).
+//! Extensional viscosity of filaments and sheets (docs/verification.md, Trouton cases).
 //!
 //! Two measurements per codimension:
 //! 1. **Trouton ratio.** Start from uniform extension (filament u = ε̇ x; sheet

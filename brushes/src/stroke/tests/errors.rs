@@ -246,6 +246,60 @@ fn values_out_of_range() {
     );
 }
 
+/// Regression (absurd but finite numbers passed validation and failed late under another
+/// name: `amount = 1e308` as `events[2].shape.radius`, `canvas.width = 1e308` as the
+/// `--scale` flag, a huge thickness as `mass inf`): each is named at its own key.
+#[test]
+fn absurd_finite_values_are_named_at_their_key() {
+    fails(
+        "/events/1/amount",
+        Some(json!(1e308)),
+        "bad.json: events[1].amount: 1e308 m³ is out of range: a load on this canvas (a half \
+         ball as wide as its larger side) is at most 0.00026179938779914946 m³",
+    );
+    fails(
+        "/canvas/width",
+        Some(json!(1e308)),
+        "bad.json: canvas.width: 1e308 m is out of range: a canvas side is at most 1 m",
+    );
+    fails(
+        "/events/0/shape",
+        Some(json!({"kind": "layer", "min": [0.0, 0.0], "max": [0.01, 0.01], "thickness": 1e300})),
+        "bad.json: events[0].shape.thickness: 1e300 m is out of range: a size on this canvas \
+         (its larger side) is at most 0.1 m",
+    );
+    fails(
+        "/events/0/shape/center",
+        Some(json!([1e308, 0.02])),
+        "bad.json: events[0].shape.center[0]: 1e308 m is out of range: a canvas x lies within \
+         one canvas side of the canvas, in [-0.1, 0.2] m",
+    );
+    fails(
+        "/events/2/samples/1/y",
+        Some(json!(-1e308)),
+        "bad.json: events[2].samples[1].y: -1e308 m is out of range: a canvas y lies within one \
+         canvas side of the canvas, in [-0.1, 0.15000000000000002] m",
+    );
+    fails(
+        "/events/2/samples/2/t",
+        Some(json!(1e300)),
+        "bad.json: events[2].samples[2].t: 1e300 s is out of range: a sample time is at most \
+         86400 s",
+    );
+    fails(
+        "/simulation",
+        Some(json!({"gravity": [0.0, 0.0, -1e200]})),
+        "bad.json: simulation.gravity[2]: 1e200 m/s² is out of range: the size of a gravity \
+         component is at most 1000 m/s²",
+    );
+    fails(
+        "/events/0/pigments/blue",
+        Some(json!(1e300)),
+        "bad.json: events[0].pigments.blue: 1e300 is out of range: a concentration is at most \
+         1000000",
+    );
+}
+
 #[test]
 fn reported_fields_match_the_samples() {
     fails(

@@ -211,8 +211,10 @@ fn stroke(r: &mut Rng, file: &StrokeFile, cursor: &mut f64) -> Stroke {
 pub(super) fn file(seed: u64) -> StrokeFile {
     let mut r = Rng::new(seed);
     let canvas = Canvas {
-        width: r.magnitude(0.01, 2.0),
-        height: r.magnitude(0.01, 2.0),
+        // 5 cm to the largest canvas (1 m), so every shape and load the generator makes
+        // fits on it.
+        width: r.magnitude(0.05, 1.0),
+        height: r.magnitude(0.05, 1.0),
         friction: r.range(0.0, 2.0),
     };
     let simulation = Simulation {

@@ -4,7 +4,7 @@
 use glam::DVec3;
 
 use crate::complex::Complex;
-use crate::mesh::{RemeshReport, RemeshSettings, remesh};
+use crate::mesh::{RemeshReport, RemeshSettings, Surroundings, remesh};
 use crate::scene::build::{ShapeAttributes, add_tet_block};
 
 /// A layer of cells 0.1 m wide and 0.025 m high (four times wider than high).
@@ -35,11 +35,11 @@ fn a_flat_layer_meshed_in_its_own_metric_is_left_alone() {
         metric: DVec3::new(1.0, 1.0, 4.0),
         ..Default::default()
     };
-    let (c, _, report) = remesh(flat_layer(), &metric);
+    let (c, _, report) = remesh(flat_layer(), &metric, Surroundings::Free);
     assert_eq!(report, RemeshReport::default(), "{report:?}");
     assert_eq!(c.tets.len(), flat_layer().tets.len());
     // Isotropic, the 0.025 m edges are below the collapse threshold 0.5 · 0.13 m.
-    let (c, _, report) = remesh(flat_layer(), &RemeshSettings::default());
+    let (c, _, report) = remesh(flat_layer(), &RemeshSettings::default(), Surroundings::Free);
     assert!(report.collapses > 0, "{report:?}");
     c.validate().unwrap();
 }
@@ -60,7 +60,7 @@ fn the_metric_changes_decisions_not_masses() {
             metric,
             ..Default::default()
         };
-        let (c, lineage, report) = remesh(stretch(flat_layer()), &s);
+        let (c, lineage, report) = remesh(stretch(flat_layer()), &s, Surroundings::Free);
         c.validate().unwrap();
         assert!(report.splits > 0, "{metric}: {report:?}");
         assert!(

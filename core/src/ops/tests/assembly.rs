@@ -258,7 +258,7 @@ pub(super) fn dirichlet_elimination_matches_full_system_with_fixed_rows_replaced
 }
 
 // ---------------------------------------------------------------------------------------
-// Viscosity (BRIEF §15): a rigid translation is unchanged.
+// Viscosity: a rigid translation is unchanged.
 // ---------------------------------------------------------------------------------------
 
 #[test]

@@ -75,7 +75,7 @@ fn neumann_gradient_reproduces_linear_fields() {
             1 if sheet_interior[i] => {
                 let a_par = a - a.dot(n) * n;
                 worst_sheet = worst_sheet.max(rel(grad[i] / w, a_par));
-                // G_N = G at interior particles (BRIEF §4.3).
+                // G_N = G at interior particles (docs/method.md §2).
                 assert!(
                     rel(grad[i], weak[i]) <= 1e-10,
                     "sheet particle {i}: G_N ≠ G"
@@ -170,7 +170,7 @@ fn divergence_is_minus_pressure_gradient_transpose() {
     let gtv = g.apply_transpose(&v);
     let x = &c.particles.x;
     let lam = &c.particles.thickness;
-    // Reference divergence (BRIEF §4.2), element by element, from geometry's gradients.
+    // Reference divergence (docs/method.md §2), element by element, from geometry's gradients.
     let mut div = vec![0.0; m.dofs.len];
     let mut scale = vec![0.0; m.dofs.len];
     for tet in &c.tets {

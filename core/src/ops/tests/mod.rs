@@ -1,4 +1,4 @@
-//! Unit tests of the codimensional operators (BRIEF §15): the identities of the pressure
+//! Unit tests of the codimensional operators (docs/method.md §2): the identities of the pressure
 //! gradient G, the zero-flux gradients G_N and Diffusion, D = −Gᵀ, the hand-checked filament
 //! projection, the planar sheet projection, the particle ↔ DOF transfers, the assembly and its
 //! Dirichlet elimination, the heat step and the thickness update. Every test asserts a stated
@@ -281,7 +281,7 @@ pub(super) fn check_pressure_row_sums(c: &Complex, interior: &[bool], what: &str
 }
 
 // ---------------------------------------------------------------------------------------
-// Pressure projection: the 1-D filament of BRIEF §4.2 and a planar sheet.
+// Pressure projection: a hand-checked 1-D filament and a planar sheet.
 // ---------------------------------------------------------------------------------------
 pub(super) const DT: f64 = 1e-3;
 

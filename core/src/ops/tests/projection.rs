@@ -1,4 +1,4 @@
-//! The pressure projection on filaments and sheets (BRIEF §4.2 hand checks).
+//! The pressure projection on filaments and sheets (hand-checked cases; docs/method.md §2).
 
 // Index loops read more plainly than iterator chains in the dense reference computations.
 #![allow(clippy::needless_range_loop)]
@@ -223,7 +223,7 @@ pub(super) fn translating_codim_projection(sheet: bool, mu: f64) -> ((f64, f64),
 /// A uniform translation has no divergence, so the projection must leave it alone (Galilean
 /// invariance), and the pressure forces of an isolated body must sum to zero (momentum).
 /// Both fail where the thickness λ varies: the codim coefficients of G use the *particle's*
-/// λ_i (BRIEF §4.2), so a column of G sums to `−A_f Σ_j λ_j ∇φ_j^f = −A_f ∇λ` (sheet) or
+/// λ_i, so a column of G sums to `−A_f Σ_j λ_j ∇φ_j^f = −A_f ∇λ` (sheet) or
 /// `−L_s (π/4) ∇(λ²)` (filament), and `D u = A_f u·∇λ ≠ 0` for a constant u. Measured
 /// (λ varying by ±20 %): incompressible limit, max |Δv|/|u| = 7.1e-2 (sheet) and 1.7e-1
 /// (filament); μ = 10 Pa·s, Δt = 1e-3 s: 1.4e-4 per step. See the report of the ops tests.
