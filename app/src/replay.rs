@@ -105,7 +105,7 @@ fn progress_bar(end: f64, quiet: bool) -> ProgressBar {
 
 /// `42 s`, `3 min 20 s`, `2 h 05 min`, `more than 99 h`.
 fn duration_text(seconds: f64) -> String {
-    if !(seconds < 99.0 * 3600.0) {
+    if seconds.is_nan() || seconds >= 99.0 * 3600.0 {
         return "more than 99 h".to_string();
     }
     let s = seconds.round() as u64;

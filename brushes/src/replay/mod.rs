@@ -118,16 +118,19 @@ impl Replay {
             pigments: file.pigments.clone(),
             base_dir: options.base_dir.clone(),
         };
-        let ids = file.brushes.iter().map(|b| b.id.clone()).collect();
+        let brushes = file
+            .brushes
+            .iter()
+            .map(|b| b.id.clone())
+            .zip(presets)
+            .collect();
         let session = Session::new(
             sim,
-            presets,
-            ids,
+            brushes,
             clock,
             supply,
             file_name,
-            pose.active_brush,
-            session::ferrule(&pose),
+            (pose.active_brush, session::ferrule(&pose)),
         )?;
         let mut replay = Replay {
             file,

@@ -146,17 +146,18 @@ pub fn ferrule(pose: &HandlePose) -> FerrulePose {
 }
 
 impl Session {
-    /// A session on `sim` with brush `first` of `presets` in the hand at `pose`.
+    /// A session on `sim` with `brushes` to take in hand, brush `hand.0` in the hand at the
+    /// pose `hand.1`; `name` names the session's source in messages.
     pub fn new(
         sim: Simulation,
-        presets: Vec<BrushPreset>,
-        brush_ids: Vec<String>,
+        brushes: Vec<(String, BrushPreset)>,
         clock: Clock,
         supply: PaintSupply,
         name: &str,
-        first: usize,
-        pose: FerrulePose,
+        hand: (usize, FerrulePose),
     ) -> Result<Session, SessionError> {
+        let (brush_ids, presets): (Vec<String>, Vec<BrushPreset>) = brushes.into_iter().unzip();
+        let (first, pose) = hand;
         let brush = Brush::new(&presets[first], pose).map_err(|cause| SessionError::Brush {
             brush: brush_ids[first].clone(),
             time: sim.time,
