@@ -282,6 +282,9 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
             );
         }
     }
+    if !args.quiet {
+        eprintln!("furrow: {}", dt_line(&last.paint.dt));
+    }
     if let Some(path) = args.stats {
         let text = serde_json::to_string_pretty(&last)? + "\n";
         write_atomic(path, text.as_bytes())
@@ -293,4 +296,21 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
         eprintln!("furrow: wrote {} frames to {}", n_frames + 1, out.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// One line on the distribution of Δt and the rules that bound the steps.
+fn dt_line(d: &furrow_core::step::DtSummary) -> String {
+    let ms = |v: f64| format!("{:.3} ms", v * 1e3);
+    let median_of = |v: Option<f64>| v.map_or("-".to_string(), ms);
+    let rules: Vec<String> = d.by_rule.iter().map(|(r, n)| format!("{r} {n}")).collect();
+    format!(
+        "{} steps, Δt min {} median {} max {} (median {} with the brush in paint, {} without); bound by {}",
+        d.steps,
+        ms(d.min),
+        ms(d.median),
+        ms(d.max),
+        median_of(d.median_contact),
+        median_of(d.median_free),
+        rules.join(", ")
+    )
 }

@@ -21,6 +21,7 @@ pub mod brush;
 pub mod driver;
 pub mod fiber;
 pub mod replay;
+pub mod rng;
 pub mod session;
 pub mod stroke;
 pub mod verify;

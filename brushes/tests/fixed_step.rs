@@ -6,6 +6,7 @@
 
 use furrow_brushes::replay::{Replay, ReplayOptions};
 use furrow_brushes::stroke::StrokeFile;
+use furrow_core::step::DtRule;
 
 const DT: f64 = 2.5e-4;
 
@@ -44,13 +45,14 @@ fn a_fixed_dt_steps_paint_and_brush_together() {
             cfl_would_bind += 1;
         }
         let before = r.time();
-        let dt = r.step(end - r.time()).unwrap();
+        let taken = r.step(end - r.time()).unwrap();
+        let dt = taken.dt;
         steps += 1;
         sum += dt;
         // Every step is the fixed one, but where an event or the end cuts it short.
         let ends_at_a_limit = (r.time() - end).abs() < 1e-12 || dt < DT;
         assert!(
-            dt == DT || ends_at_a_limit,
+            (dt == DT && taken.rule == DtRule::Fixed) || ends_at_a_limit,
             "step {steps} at t = {before}: Δt = {dt} s, not the fixed {DT} s"
         );
         // The paint advanced by exactly the Δt the session returned.

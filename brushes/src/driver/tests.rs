@@ -454,3 +454,34 @@ fn bad_geometry_and_files_are_refused() {
         Err(DriverError::File(_))
     ));
 }
+
+#[test]
+fn a_repeated_sample_time_is_a_jump_to_the_later_sample() {
+    // Tablets report two samples at one timestamp; the later one holds from that time.
+    let up = Tilt::UPRIGHT;
+    let f = file(vec![stroke(
+        Some("b1"),
+        vec![
+            sample(0.0, 0.01, 0.01, 0.2, up, 0.0),
+            sample(0.01, 0.02, 0.01, 0.2, up, 0.0),
+            sample(0.01, 0.03, 0.01, 0.6, up, 0.0),
+            sample(0.02, 0.05, 0.01, 0.6, up, 0.0),
+        ],
+    )]);
+    f.validate().unwrap();
+    let d = BrushDriver::new(&f, G).unwrap();
+    let tip_x = |t: f64| d.pose(t).position.x;
+    assert!(
+        (tip_x(0.005) - 0.015).abs() < 1e-12,
+        "before the repeat: interpolated"
+    );
+    assert!(
+        (tip_x(0.01) - 0.03).abs() < 1e-12,
+        "at the repeated time: the later sample"
+    );
+    assert!(
+        (tip_x(0.015) - 0.04).abs() < 1e-12,
+        "after it: from the later sample on"
+    );
+    assert_eq!(d.pose(0.01).pressure, 0.6);
+}

@@ -14,6 +14,7 @@ use crate::brush::BrushPreset;
 use crate::driver::{BrushDriver, DriverGeometry};
 use crate::session::{self, Clock, PaintSupply, Session};
 use crate::stroke::{Action, Event, StrokeFile};
+use furrow_core::step::{DtBound, DtRule};
 
 pub use crate::session::{BrushStats, SessionError as ReplayError};
 
@@ -157,23 +158,26 @@ impl Replay {
     }
 
     /// One step of at most `dt_limit` (s), also ending at the next event; returns the Δt
-    /// taken.
-    pub fn step(&mut self, dt_limit: f64) -> Result<f64, ReplayError> {
+    /// taken and the rule that set it.
+    ///
+    /// A step never shrinks to a sliver to land on an event or on the end: an event within
+    /// [`EVENT_SNAP`] of the step's start happens now, and a gap to the next event (or end)
+    /// shorter than two steps is split into two equal steps, so a step cut by an event is
+    /// at least half the step the rules allow (or [`EVENT_SNAP`], if events are closer).
+    pub fn step(&mut self, dt_limit: f64) -> Result<DtBound, ReplayError> {
         let t0 = self.session.time();
-        self.apply_events(t0)?;
+        self.apply_events(t0 + EVENT_SNAP)?;
         let next_event = self
             .driver
             .timeline()
             .entries()
             .get(self.applied)
             .map_or(f64::INFINITY, |e| e.time - t0);
-        let dt_limit = if next_event > 0.0 {
-            dt_limit.min(next_event)
-        } else {
-            dt_limit
-        };
+        let free = self.session.dt(DtBound::new(f64::INFINITY, DtRule::End));
+        let limit =
+            approach(free, dt_limit, DtRule::End).min(approach(free, next_event, DtRule::Event));
         let driver = &self.driver;
-        self.session.step(dt_limit, |t| driver.pose(t))
+        self.session.step(limit, |t| driver.pose(t))
     }
 
     /// Runs to time `t` (s).
@@ -270,6 +274,25 @@ impl Replay {
             }
         }
         Ok(())
+    }
+}
+
+/// Events closer than this (s) to a step's start happen at that start, rather than a
+/// sliver of a step being taken to reach them (the samples of a pen at 1 kHz are 1 ms
+/// apart, so no recorded event moves by more than 1 % of its sample interval).
+pub const EVENT_SNAP: f64 = 1e-5;
+
+/// The limit a gap of `gap` seconds to an event or end (`rule`) puts on a step the rules
+/// allow as `free`: the gap itself when one step reaches it, half the gap when two do (so
+/// neither step is a sliver), no limit otherwise.
+/// A fixed step is only ever cut, never halved.
+fn approach(free: DtBound, gap: f64, rule: DtRule) -> DtBound {
+    if gap <= free.dt || free.rule == DtRule::Fixed {
+        DtBound::new(gap, rule)
+    } else if gap < 2.0 * free.dt {
+        DtBound::new(0.5 * gap, rule)
+    } else {
+        DtBound::new(f64::INFINITY, rule)
     }
 }
 

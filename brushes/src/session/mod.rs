@@ -25,7 +25,7 @@ pub mod setup;
 
 use std::path::PathBuf;
 
-use furrow_core::step::{Simulation, StepError};
+use furrow_core::step::{DtBound, DtRule, Simulation, StepError};
 
 use crate::brush::{Brush, BrushError, BrushPreset, FerrulePose, PresetError};
 use crate::driver::{DriverError, HandlePose};
@@ -57,6 +57,18 @@ pub enum SessionError {
     /// A paint step failed (names the step and stage).
     #[error("paint: {0}")]
     Step(StepError),
+    /// The step's Δt came out zero, negative or not finite: the rule that gave it names
+    /// what ran away (a fiber or paint speed that blew up).
+    #[error(
+        "step {step} (t = {time:.6} s): the time step from the {rule} rule is {dt} s, not a positive finite time{hint}"
+    )]
+    TimeStep {
+        step: u64,
+        time: f64,
+        rule: &'static str,
+        dt: f64,
+        hint: &'static str,
+    },
     /// A brush step failed.
     #[error("brush '{brush}' at t = {time:.6} s: {cause}")]
     Brush {
@@ -183,27 +195,52 @@ impl Session {
     }
 
     /// The one Δt of the next step, at most `limit`: the fixed step, or the smallest of
-    /// the paint's CFL step, the brush's and `max_dt`.
-    pub fn dt(&self, limit: f64) -> f64 {
+    /// the paint's CFL step (and inversion guard), the brush's CFL step and `max_dt`; with
+    /// the rule that set it.
+    pub fn dt(&self, limit: DtBound) -> DtBound {
         match self.clock.fixed {
-            Some(fixed) => fixed,
+            Some(fixed) => DtBound::new(fixed, DtRule::Fixed),
             None => self
                 .sim
-                .cfl_dt()
-                .min(self.brush.1.dt_limit(self.clock.cfl))
-                .min(self.clock.max_dt),
+                .cfl_bound()
+                .min(DtBound::new(
+                    self.brush.1.dt_limit(self.clock.cfl),
+                    DtRule::FiberCfl,
+                ))
+                .min(DtBound::new(self.clock.max_dt, DtRule::MaxDt)),
         }
         .min(limit)
     }
 
-    /// One step of at most `dt_limit` (s), the hand at `pose_at(t)` for a time t; returns
-    /// the Δt taken by paint and brush alike.
+    /// One step of at most `limit` (the caller's next event or end, with its rule), the
+    /// hand at `pose_at(t)` for a time t; returns the Δt taken by paint and brush alike
+    /// and the rule that set it (also logged in the simulation's [`DtLog`]).
+    ///
+    /// [`DtLog`]: furrow_core::step::DtLog
     pub fn step(
         &mut self,
-        dt_limit: f64,
+        limit: DtBound,
         pose_at: impl Fn(f64) -> HandlePose,
-    ) -> Result<f64, SessionError> {
-        let dt = self.dt(dt_limit);
+    ) -> Result<DtBound, SessionError> {
+        let bound = self.dt(limit);
+        let dt = bound.dt;
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(SessionError::TimeStep {
+                step: self.sim.step_index,
+                time: self.sim.time,
+                rule: bound.rule.name(),
+                dt,
+                hint: match bound.rule {
+                    DtRule::FiberCfl => {
+                        ": a brush fiber's speed is not finite (the fibers blew up)"
+                    }
+                    DtRule::PaintCfl | DtRule::InversionGuard => {
+                        ": a paint particle's speed is not finite (the paint blew up)"
+                    }
+                    _ => "",
+                },
+            });
+        }
         let t0 = self.sim.time;
         let t1 = t0 + dt;
         let pose = pose_at(t1);
@@ -231,7 +268,9 @@ impl Session {
         if let Some(im) = &self.sim.immersed {
             self.brush_stats.paint_touched = im.last.forces.touched;
         }
-        Ok(dt)
+        let contact = self.brush_stats.paint_touched > 0;
+        self.sim.dt_log.push(dt, bound.rule, contact);
+        Ok(bound)
     }
 
     /// Takes brush `to` in the hand at the pose of the one put down.

@@ -250,7 +250,8 @@ pub struct Stroke {
     /// exactly these fields; the driver gives the others defaults. Unique entries.
     #[serde(default)]
     pub reported: Vec<Channel>,
-    /// Pen samples, at least one, times strictly increasing.
+    /// Pen samples, at least one, times never decreasing (a tablet may report two samples
+    /// at one time: the later one holds from it).
     pub samples: Vec<Sample>,
 }
 

@@ -3,7 +3,8 @@
 //! Rules (times in seconds from the start of the file):
 //!
 //! * A cursor starts at t = 0; the brush in the hand is `brushes[0]`.
-//! * `stroke`: its samples carry absolute times, strictly increasing; the first must be at or
+//! * `stroke`: its samples carry absolute times, never decreasing (a repeated time is a
+//!   jump: the later sample holds from it); the first must be at or
 //!   after the cursor. The stroke happens over [first sample, last sample]; the cursor moves
 //!   to the last sample. A stroke naming a `brush` takes that brush in the hand at its first
 //!   sample.
@@ -186,17 +187,6 @@ impl Timeline {
                                     "time goes backwards ({} s after {} s at samples[{}])",
                                     num(t1),
                                     num(t0),
-                                    k - 1
-                                ),
-                            ));
-                        }
-                        if t1 == t0 {
-                            return Err(here(
-                                &format!("samples[{k}].t"),
-                                format!(
-                                    "time repeats ({} s, as at samples[{}]); sample times \
-                                     must increase strictly",
-                                    num(t1),
                                     k - 1
                                 ),
                             ));

@@ -11,11 +11,15 @@
 //!   canvas at up to 1 m/s with Δt = 1 ms without blowing up.
 //! * `furrow-profile` ([`furrow`]): a flat brush dragged through a uniform layer leaves
 //!   troughs under its fibers and ridges beside them; mass exact, volume drift ≤ 0.5 %.
+//! * `stress-sessions` ([`stress`]): seeded random painting sessions (spiking pressures,
+//!   pens up to 1 m/s, repeated sample times, reloads, layers, brush changes) replay to the
+//!   end with mass exact and volume drift ≤ 0.5 %.
 
 pub mod deflection;
 pub mod drag;
 pub mod energy;
 pub mod furrow;
+pub mod stress;
 
 use furrow_core::verify::{Case, CaseResult};
 
@@ -55,5 +59,9 @@ pub const CASES: &[Case] = &[
     Case {
         name: "furrow-profile",
         run: furrow::furrow_profile,
+    },
+    Case {
+        name: "stress-sessions",
+        run: stress::stress_sessions,
     },
 ];

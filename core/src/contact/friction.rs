@@ -44,16 +44,31 @@ pub struct FrictionOutcome {
 /// Separating or resting particles (`v_N ≥ 0`) are left unchanged. `n` must be the solid's
 /// outward unit normal.
 pub fn apply_friction(v: DVec3, v_solid: DVec3, n: DVec3, mu_f: f64) -> FrictionOutcome {
+    apply_friction_with_gap(v, v_solid, n, mu_f, 0.0)
+}
+
+/// [`apply_friction`] for a particle a gap away from the solid: it may still approach at
+/// `allowed` (m/s, ≥ 0; the gap over the step, so that it lands on the surface at the end
+/// of the step), and only the approach beyond that is removed, with the Coulomb friction of
+/// that normal impulse. A particle resting on a solid, pushed out to just above it at the
+/// end of one step, is then still held in the next (a speculative contact).
+pub fn apply_friction_with_gap(
+    v: DVec3,
+    v_solid: DVec3,
+    n: DVec3,
+    mu_f: f64,
+    allowed: f64,
+) -> FrictionOutcome {
     let v_rel = v - v_solid;
     let v_n = v_rel.dot(n);
-    if v_n.is_nan() || v_n >= 0.0 {
+    let dv_n = -v_n - allowed;
+    if dv_n.is_nan() || dv_n <= 0.0 {
         return FrictionOutcome {
             velocity: v,
             approaching: false,
             stuck: false,
         };
     }
-    let dv_n = -v_n;
     let v_t = v_rel - n * v_n;
     let vt_len = v_t.length();
     let limit = mu_f.max(0.0) * dv_n;
@@ -63,7 +78,7 @@ pub fn apply_friction(v: DVec3, v_solid: DVec3, n: DVec3, mu_f: f64) -> Friction
         (v_t * (1.0 - limit / vt_len), false)
     };
     FrictionOutcome {
-        velocity: v_solid + v_t_new,
+        velocity: v_solid + v_t_new - n * allowed,
         approaching: true,
         stuck,
     }

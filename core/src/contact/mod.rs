@@ -28,11 +28,13 @@ mod shape;
 mod solid;
 mod state;
 
-pub use friction::{FrictionOutcome, apply_friction, friction_coefficient};
+pub use friction::{
+    FrictionOutcome, apply_friction, apply_friction_with_gap, friction_coefficient,
+};
 pub use path::{AxisAngle, BasePose, Path, RigidPose};
 pub use resolve::{
-    ContactReport, ContactSettings, PARALLEL_NORMALS, SURFACE_EPSILON, Touching, resolve_contacts,
-    resolve_contacts_slipping,
+    ContactReport, ContactSettings, PARALLEL_NORMALS, RESTING_GAP, SURFACE_EPSILON, Touching,
+    resolve_contacts, resolve_contacts_slipping,
 };
 pub use shape::{DEFAULT_SHELL_HALF_THICKNESS, PreparedMesh, SolidShape};
 pub use solid::Solid;

@@ -5,12 +5,21 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::ContactError;
-use super::friction::apply_friction;
+use super::friction::apply_friction_with_gap;
 use super::solid::Solid;
 
 /// Extra distance (m) beyond the surface to which penetrating particles are pushed, so that
 /// they end strictly outside (φ = +1e-9 m, i.e. 1e-6 of a 1 mm element).
 pub const SURFACE_EPSILON: f64 = 1.0e-9;
+
+/// How far outside a solid (m, beyond the margin) a particle still rests on it: a particle
+/// pushed out ends [`SURFACE_EPSILON`] above the surface, so in the next step it is outside;
+/// within this gap, if it would cross the surface within the step, it is in contact
+/// (see [`resolve_contacts_slipping`]). Far above the push-out distance and far below any
+/// mesh spacing (a hundredth of the finest, 0.1 mm): a particle of a slumping body one
+/// layer above the canvas, which at the large steps of slow viscous flow (0.65 s in the
+/// Huppert puddle) would cross the canvas within a step, is not caught by it.
+pub const RESTING_GAP: f64 = 1e-6;
 
 /// Parameters of the contact pass.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -125,7 +134,9 @@ pub const PARALLEL_NORMALS: f64 = 0.999_847_695_156_391_2;
 /// 3. Friction/collision velocity update [`apply_friction`] with the solid's rigid velocity at
 ///    the (corrected) position and `μ_f = friction_coefficients[i] · solid.friction_scale`
 ///    (the per-particle coefficients are already viscosity-scaled, see
-///    `crate::contact::friction_coefficient`).
+///    `crate::contact::friction_coefficient`), once per constraint direction: solids
+///    touched along parallel normals (|n₁ · n₂| ≥ [`PARALLEL_NORMALS`]) count as one, with
+///    the largest μ_f among them and that solid's velocity.
 ///
 /// `contacts[i]` receives, for the pressure projection's normal-velocity filter, the
 /// `(n, v_solid)` of the contact with the smallest φ ([`Touching::nearest`]) and of the
@@ -160,6 +171,7 @@ pub fn resolve_contacts(
         contacts,
         settings,
         None,
+        0.0,
     )
 }
 
@@ -167,6 +179,14 @@ pub fn resolve_contacts(
 /// whose tangential traction on a Navier-slip solid the viscosity solve applies; see
 /// [`Solid::with_navier_slip`]) get no Coulomb friction from solids with a slip length.
 /// The others (sheet, filament and droplet particles) keep it there.
+///
+/// With `lookahead` = Δt > 0 a particle outside the margin but within [`RESTING_GAP`] of the
+/// surface that would cross it within the step (relative normal velocity below −φ/Δt) is
+/// in contact too: only the approach beyond −φ/Δt is removed, with its friction
+/// ([`apply_friction_with_gap`]).
+/// Without it a particle resting on a solid alternates between steps: pushed out to just
+/// above the surface ([`SURFACE_EPSILON`]), it is free in the next step, and a held
+/// thread of paint lost its hold every other step (`friction-hold`).
 #[allow(clippy::too_many_arguments)]
 pub fn resolve_contacts_slipping(
     solids: &[Solid],
@@ -177,6 +197,7 @@ pub fn resolve_contacts_slipping(
     contacts: &mut [Touching],
     settings: &ContactSettings,
     slip_drag: Option<&[bool]>,
+    lookahead: f64,
 ) -> ContactReport {
     let n = positions.len();
     assert_eq!(
@@ -196,16 +217,40 @@ pub fn resolve_contacts_slipping(
     );
     let poses: Vec<_> = solids.iter().map(|s| s.pose_at(t)).collect();
     let mut report = ContactReport::default();
-    let mut touches = Vec::new();
+    // (φ, normal, solid velocity, friction coefficient, allowed approach speed) of each
+    // solid a particle touches.
+    let mut touches: Vec<(f64, DVec3, DVec3, f64, f64)> = Vec::new();
+    // Constraint directions: (normal, solid velocity, friction coefficient, allowed
+    // approach speed).
+    let mut directions: Vec<(DVec3, DVec3, f64, f64)> = Vec::new();
     for i in 0..n {
         let mut x = positions[i];
         let mut v = velocities[i];
         touches.clear();
+        directions.clear();
         let (mut touched, mut pushed, mut approaching, mut stuck) = (false, false, false, false);
+        let start = x;
         for (solid, pose) in solids.iter().zip(&poses) {
             let (phi, normal) = solid.signed_distance_at_pose(x, pose);
-            if phi.is_nan() || phi >= settings.margin {
+            if phi.is_nan() {
                 continue;
+            }
+            // A particle pushed out of an earlier solid onto this one's surface (a box top
+            // lying in the canvas plane) still touches it.
+            let mut allowed = 0.0;
+            if phi >= settings.margin
+                && !(pushed && solid.signed_distance_at_pose(start, pose).0 < settings.margin)
+            {
+                // Outside: resting on it (within RESTING_GAP) and about to cross it within
+                // the step.
+                let gap = phi.max(0.0) / lookahead;
+                if !(lookahead > 0.0
+                    && phi < settings.margin + RESTING_GAP
+                    && (v - solid.point_velocity(x, t)).dot(normal) < -gap)
+                {
+                    continue;
+                }
+                allowed = gap;
             }
             touched = true;
             if phi < 0.0 {
@@ -220,11 +265,25 @@ pub fn resolve_contacts_slipping(
             } else {
                 friction_coefficients[i] * solid.friction_scale
             };
-            let out = apply_friction(v, v_solid, normal, mu_f);
+            touches.push((phi, normal, v_solid, mu_f, allowed));
+            // Solids touched along one direction (a box lying on the canvas, its top in
+            // the canvas plane) are one constraint with the largest friction among them:
+            // applied one after the other, the first would take the whole normal impulse
+            // and leave the others none to grip with.
+            match directions
+                .iter_mut()
+                .find(|d| d.0.dot(normal) >= PARALLEL_NORMALS)
+            {
+                Some(d) if mu_f > d.2 => *d = (d.0, v_solid, mu_f, d.3.min(allowed)),
+                Some(d) => d.3 = d.3.min(allowed),
+                None => directions.push((normal, v_solid, mu_f, allowed)),
+            }
+        }
+        for &(normal, v_solid, mu_f, allowed) in &directions {
+            let out = apply_friction_with_gap(v, v_solid, normal, mu_f, allowed);
             v = out.velocity;
             approaching |= out.approaching;
             stuck |= out.stuck;
-            touches.push((phi, normal, v_solid));
         }
         positions[i] = x;
         velocities[i] = v;
@@ -238,10 +297,10 @@ pub fn resolve_contacts_slipping(
 }
 
 /// The nearest contact and the nearest one not parallel to it, first in slice order on ties.
-fn nearest_two(touches: &[(f64, DVec3, DVec3)]) -> Touching {
+fn nearest_two(touches: &[(f64, DVec3, DVec3, f64, f64)]) -> Touching {
     let nearest_of = |keep: &dyn Fn(DVec3) -> bool| {
         let mut best: Option<(f64, DVec3, DVec3)> = None;
-        for &(phi, n, vs) in touches {
+        for &(phi, n, vs, _, _) in touches {
             if keep(n) && best.is_none_or(|(b, _, _)| phi < b) {
                 best = Some((phi, n, vs));
             }
@@ -372,6 +431,41 @@ mod tests {
             &ContactSettings::default(),
         );
         assert_eq!(v[0], DVec3::new(1.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn a_box_lying_on_a_frictionless_canvas_still_grips() {
+        // Regression: friction was applied solid by solid, so the frictionless canvas (first
+        // in slice order) took the whole normal impulse and a particle on the top of a
+        // high-friction box lying in the canvas plane slid as if the box were not there.
+        let canvas = floor().with_friction_scale(0.0);
+        let brick = Solid::new(
+            "brick",
+            SolidShape::Box {
+                half_extents: DVec3::new(1.0, 0.5, 1.0),
+            },
+        )
+        .with_pose(BasePose::from_translation(DVec3::new(0.0, -0.5, 0.0)));
+        for solids in [[canvas.clone(), brick.clone()], [brick, canvas]] {
+            let mut x = vec![DVec3::new(0.0, -1e-4, 0.0), DVec3::new(3.0, -1e-4, 0.0)];
+            let mut v = vec![DVec3::new(0.01, -0.1, 0.0); 2];
+            let mut touching = vec![Touching::default(); 2];
+            resolve_contacts(
+                &solids,
+                0.0,
+                &mut x,
+                &mut v,
+                &[1.0, 1.0],
+                &mut touching,
+                &ContactSettings::default(),
+            );
+            assert_eq!(v[0], DVec3::ZERO, "on the box: static friction holds");
+            assert_eq!(
+                v[1],
+                DVec3::new(0.01, 0.0, 0.0),
+                "off it: the canvas lets it slide"
+            );
+        }
     }
 
     #[test]

@@ -106,6 +106,14 @@ impl Transfer {
         &self.to_particle[self.to_particle_ptr[i] as usize..self.to_particle_ptr[i + 1] as usize]
     }
 
+    /// The particles DOF d interpolates (its element's vertices, or its tet particle).
+    #[inline]
+    pub fn dof_particles(&self, d: usize) -> impl Iterator<Item = &u32> {
+        self.to_dof[self.to_dof_ptr[d] as usize..self.to_dof_ptr[d + 1] as usize]
+            .iter()
+            .map(|(i, _)| i)
+    }
+
     /// Whether particle i receives anything from DOFs (false for droplets).
     pub fn has_dofs(&self, i: usize) -> bool {
         !self.particle_weights(i).is_empty()

@@ -48,6 +48,8 @@ pub struct FrameStats {
     /// Largest relative residual ‖b − Ax‖/‖b‖ any solve of each stage ended with since the
     /// previous frame.
     pub solver_residuals: BTreeMap<String, f64>,
+    /// The distribution of Δt since the start and the rule that bound each step.
+    pub dt: crate::step::DtSummary,
 }
 
 impl FrameStats {
@@ -92,6 +94,7 @@ impl FrameStats {
             stage_seconds,
             solver_iterations,
             solver_residuals,
+            dt: sim.dt_log.summary(),
         }
     }
 }

@@ -4,6 +4,7 @@
 use glam::DVec3;
 
 use super::Simulation;
+use super::dt_log::{DtBound, DtRule};
 
 /// Fraction of a tet's smallest altitude its vertices may travel relative to each other in
 /// one step when remeshing (see [`Simulation::cfl_dt`]).
@@ -21,6 +22,12 @@ impl Simulation {
     /// particle instead made a brush crossing a glob (10 µm edges at the fibers, paint at
     /// 5 cm/s) step at 30 µm and stall.
     pub fn cfl_dt(&self) -> f64 {
+        self.cfl_bound().dt
+    }
+
+    /// [`Simulation::cfl_dt`] with the rule that sets it: the CFL condition, the
+    /// inversion guard or `max_dt`.
+    pub fn cfl_bound(&self) -> DtBound {
         let p = &self.complex.particles;
         let smallest_scale = || p.length_scale.iter().copied().fold(f64::INFINITY, f64::min);
         let hmin = self
@@ -28,10 +35,14 @@ impl Simulation {
             .min_edge_length()
             .unwrap_or_else(smallest_scale);
         let vmax = p.v.iter().map(|v| v.length()).fold(0.0, f64::max);
+        let max_dt = DtBound::new(self.settings.max_dt, DtRule::MaxDt);
         let mut dt = if vmax > 0.0 && hmin.is_finite() {
-            (self.settings.cfl * hmin / vmax).min(self.settings.max_dt)
+            max_dt.min(DtBound::new(
+                self.settings.cfl * hmin / vmax,
+                DtRule::PaintCfl,
+            ))
         } else {
-            self.settings.max_dt
+            max_dt
         };
         if self.settings.remesh.is_some() {
             let d = |x0: DVec3, i: u32| x0 + self.complex.domain.delta(x0, p.x[i as usize]);
@@ -46,7 +57,10 @@ impl Simulation {
             };
             let mut guard = |size: f64, rel: f64| {
                 if rel > 0.0 {
-                    dt = dt.min(INVERSION_GUARD * size / rel);
+                    dt = dt.min(DtBound::new(
+                        INVERSION_GUARD * size / rel,
+                        DtRule::InversionGuard,
+                    ));
                 }
             };
             for tet in &self.complex.tets {

@@ -6,7 +6,7 @@ use crate::contact::{self, ContactState};
 use super::Simulation;
 
 impl Simulation {
-    pub(super) fn resolve_contacts(&mut self) {
+    pub(super) fn resolve_contacts(&mut self, dt: f64) {
         let p = &mut self.complex.particles;
         let mu_f: Vec<f64> = (0..p.len())
             .map(|i| {
@@ -35,6 +35,7 @@ impl Simulation {
             &mut touching,
             &self.settings.contact,
             slip_drag.as_deref(),
+            dt,
         );
         for (i, t) in touching.into_iter().enumerate() {
             self.contact[i] = match t.nearest {

@@ -10,6 +10,7 @@
 
 mod cfl;
 mod contact_stage;
+pub mod dt_log;
 mod fibers;
 pub mod heat;
 pub mod kinematics;
@@ -33,6 +34,7 @@ use crate::solve::SolveError;
 use crate::source::Source;
 
 pub use cfl::INVERSION_GUARD;
+pub use dt_log::{DtBound, DtLog, DtRule, DtSummary};
 pub use measure::Frame;
 pub use settings::{Settings, SolverPath, StagePlan};
 pub use stats::{SolveRecord, SolveStats, StageTimes, StepError};
@@ -75,6 +77,9 @@ pub struct Simulation {
     pub stage_times: StageTimes,
     /// Solver statistics since the last `take_solve_stats`.
     pub solve_stats: SolveStats,
+    /// Every step's Δt and the rule that bound it ([`Simulation::step`] logs its own; a
+    /// caller that decides Δt and calls [`Simulation::advance`] logs its rule here).
+    pub dt_log: DtLog,
     /// Fluid sources (emitters); they add particles and elements after advection.
     pub sources: Vec<Source>,
     /// Mass added since the start (kg): emitted by the sources, or placed with
@@ -126,6 +131,7 @@ impl Simulation {
             contact: vec![ContactState::Free; n],
             stage_times: StageTimes::default(),
             solve_stats: SolveStats::default(),
+            dt_log: DtLog::default(),
             sources: Vec::new(),
             emitted_mass: 0.0,
             initial_mass,
@@ -177,9 +183,10 @@ impl Simulation {
     /// Advances by one step of at most `dt_limit` seconds, as long as the paint allows
     /// ([`Simulation::cfl_dt`]); returns the Δt taken.
     pub fn step(&mut self, dt_limit: f64) -> Result<f64, StepError> {
-        let dt = self.cfl_dt().min(dt_limit);
-        self.advance(dt)?;
-        Ok(dt)
+        let bound = self.cfl_bound().min(DtBound::new(dt_limit, DtRule::End));
+        self.advance(bound.dt)?;
+        self.dt_log.push(bound.dt, bound.rule, false);
+        Ok(bound.dt)
     }
 
     /// Advances by exactly `dt` seconds, whatever the CFL rule would allow: the caller has
@@ -248,7 +255,7 @@ impl Simulation {
         }
         if self.plan.contact {
             let before = self.complex.particles.x.clone();
-            self.resolve_contacts();
+            self.resolve_contacts(dt);
             // Contact pushed penetrating particles out, which squashes their elements: the
             // solves must see the geometry as it now is, or the projection could not correct
             // the volume the push took until the next step.

@@ -8,12 +8,13 @@
 //! fluid whose thickness λ is free to change, so its in-plane (axial) divergence is *not*
 //! forbidden: thinning takes it up. What the stress-free faces do imply is an extra membrane
 //! stress, a "viscous pressure" `−c μ ∇·u` with c = 2 on sheets (N = 2μh(D + tr D I)) and
-//! c = 1 on filaments (Trouton: 3μ ε̇ = 2μ ε̇ from Eq. 5 + μ ε̇). Treated implicitly, that
-//! stress is `(W + G M Gᵀ) v = W v*` with `M = Δt c μ/(ρ W_D)` per codim DOF, whose Schur
-//! complement is this projection with `C = ρ W_D/(Δt c μ)` on codim DOFs. So one SPD solve
-//! carries both: incompressibility in volumes and extensional viscosity in sheets and
-//! filaments. As μ → ∞ a sheet becomes area-preserving (the literal reading); an inviscid
-//! sheet feels no pressure.
+//! c = 1 on filaments (Trouton: 3μ ε̇ = 2μ ε̇ from Eq. 5 + μ ε̇). On sheets it is here:
+//! treated implicitly, that stress is `(W + G M Gᵀ) v = W v*` with `M = Δt c μ/(ρ W_D)` per
+//! triangle DOF, whose Schur complement is this projection with `C = ρ W_D/(Δt c μ)` there.
+//! As μ → ∞ a sheet becomes area-preserving (the literal reading); an inviscid sheet feels
+//! no pressure. On filaments it is part of the viscosity solve (`ops::viscous_stress`), and
+//! segment DOFs carry no pressure (q = 0): two stiff implicit solves in sequence carry a
+//! splitting error Δt L₂L₁ in the steady flow that dominates for stiff paint.
 //!
 //! Contact (docs/method.md §2): a sliding particle keeps the solid's normal velocity
 //! (`W⁻¹ → W⁻¹(I − n nᵀ)`), a stuck one is not moved by pressure (`W⁻¹ → 0`).
@@ -26,8 +27,8 @@ use crate::complex::DofKind;
 use crate::ops::gradient::GradientKind;
 use crate::ops::{ParticleGradient, ParticleMetric, assemble_normal_matrix};
 
-/// The membrane coefficient c of the viscous pressure on a codim DOF: 2 on sheets, 1 on
-/// filaments (see the module documentation).
+/// The membrane coefficient c of the viscous pressure: 2 on sheets (applied here), 1 on
+/// filaments (applied by the viscosity solve); see the module documentation.
 pub const SHEET_MEMBRANE_FACTOR: f64 = 2.0;
 /// See [`SHEET_MEMBRANE_FACTOR`].
 pub const FILAMENT_MEMBRANE_FACTOR: f64 = 1.0;
@@ -90,22 +91,21 @@ pub fn project_with_target(
         };
     }
 
-    // Compressibility diagonal C on codim DOFs; DOFs with no viscosity (or no coupling) are
-    // pinned to q = 0.
+    // Compressibility diagonal C on triangle DOFs (the sheets' viscous pressure); segment
+    // DOFs carry no pressure (q = 0), their viscous pressure is in the viscosity solve, and
+    // DOFs with no viscosity (or no coupling) are pinned to q = 0.
     let mu_dof = frame.transfer.to_dofs(&sim.viscosity);
     let rho_dof = frame.transfer.to_dofs(&sim.complex.particles.density);
     let mut diag = vec![0.0; n];
     let mut fixed = vec![false; n];
     for d in 0..n {
-        let c = match dofs.kind(d) {
-            DofKind::TetVertex(_) => continue,
-            DofKind::Triangle(_) => SHEET_MEMBRANE_FACTOR,
-            DofKind::Segment(_) => FILAMENT_MEMBRANE_FACTOR,
-        };
-        if mu_dof[d] > 0.0 && frame.volumes.dof[d] > 0.0 {
-            diag[d] = rho_dof[d] * frame.volumes.dof[d] / (dt * c * mu_dof[d]);
-        } else {
-            fixed[d] = true;
+        match dofs.kind(d) {
+            DofKind::TetVertex(_) => {}
+            DofKind::Triangle(_) if mu_dof[d] > 0.0 && frame.volumes.dof[d] > 0.0 => {
+                diag[d] =
+                    rho_dof[d] * frame.volumes.dof[d] / (dt * SHEET_MEMBRANE_FACTOR * mu_dof[d]);
+            }
+            DofKind::Triangle(_) | DofKind::Segment(_) => fixed[d] = true,
         }
     }
     // The diagonal of Gᵀ M G, known before assembly. Equal-order (P1–P1) tets leave near-null

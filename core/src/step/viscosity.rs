@@ -1,13 +1,15 @@
-//! Viscosity: the rheology update (paper §3, Eqs. 2–3) and the semi-implicit viscous step of
-//! paper §5 (Rasmussen et al. 2004 split): explicit `∇·(μ∇uᵀ)`, then Eq. 6,
-//! `(W + Δt/ρ Gᵀ Ŵ⁻¹ G) u** = W u*` with `Ŵ⁻¹ = diag(μ_n/W_n)` on the zero-flux gradient
-//! G_N and DOF volumes W_D (docs/method.md §4) for sheets and filaments; in tets the whole
-//! symmetric stress is implicit instead (`ops::viscous_stress`), and the three components
-//! are solved together.
+//! Viscosity: the rheology update (paper §3, Eqs. 2–3) and the implicit viscous step of
+//! paper §5. The paper's Eq. 6, `(W + Δt/ρ Gᵀ Ŵ⁻¹ G) u** = W u*` with `Ŵ⁻¹ = diag(μ_n/W_n)`
+//! on the zero-flux gradient G_N and DOF volumes W_D (docs/method.md §4), takes `∇·(μ∇u)`
+//! implicitly and leaves `∇·(μ∇uᵀ)` explicit (Rasmussen et al. 2004). Sheets keep that
+//! split (their viscous pressure is in the projection); in tets the whole symmetric stress,
+//! and on filaments the whole membrane stress with its viscous pressure, are implicit
+//! (`ops::viscous_stress`); the three components are solved together.
 
 use glam::DVec3;
 
 use super::kinematics::{shear_rates, velocity_gradients};
+use super::pressure::FILAMENT_MEMBRANE_FACTOR;
 use super::solver::Solver;
 use super::{ContactState, Frame, Simulation, StepError};
 use crate::complex::DofKind;
@@ -94,6 +96,23 @@ pub fn fixed_dofs(sim: &Simulation) -> (Vec<bool>, Vec<DVec3>) {
         }
     }
     (fixed, val)
+}
+
+/// The stuck particles whose velocity the DOFs interpolate rather than hold: sheet and
+/// filament particles held by static friction whose triangles or segments are not all held
+/// (those are Dirichlet). The viscosity solve holds them through their held neighbours only;
+/// the contact stage resets them every step (see the PIC update in [`apply_viscosity`]).
+fn holds(sim: &Simulation, frame: &Frame, fixed: &[bool]) -> Vec<usize> {
+    (0..sim.complex.particles.len())
+        .filter(|&i| {
+            matches!(sim.contact[i], ContactState::Stuck { .. })
+                && !frame
+                    .transfer
+                    .particle_weights(i)
+                    .iter()
+                    .all(|&(d, _)| fixed[d as usize])
+        })
+        .collect()
 }
 
 /// The penalty factor of a sliding contact with a [`Solid::viscous_wall`] in the viscosity
@@ -245,35 +264,35 @@ fn fiber_drag(sim: &Simulation, frame: &Frame) -> Option<(Vec<f64>, Vec<DVec3>)>
     Some((c, t))
 }
 
-/// Stage 6: explicit `∇·(μ∇uᵀ)` then the implicit solve of Eq. 6.
+/// Stage 6: the viscous step: the explicit transpose part on sheets, then the implicit solve
+/// (Eq. 6; the whole stress in tets and on filaments).
 pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(), StepError> {
     let n_dofs = sim.topology.dofs.len;
     if n_dofs == 0 {
         return Ok(());
     }
     let u_old = dof_velocities(sim, frame);
-    let w = &frame.volumes.w;
     let wd = &frame.volumes.dof;
     let p = &sim.complex.particles;
     let rho_dof = frame.transfer.to_dofs(&p.density);
 
-    // Explicit part: σ_i = μ_i J_iᵀ, f_{k,m} = −Σ_i g^N_{i,m} · σ_i[k,:] (docs/method.md §4).
+    // Explicit part on sheets only: σ_i = μ_i J_iᵀ, f_{k,m} = −Σ_i g^N_{i,m} · σ_i[k,:]
+    // (docs/method.md §4). In tets the whole symmetric stress is implicit (explicit, the
+    // transpose part is unstable for Δt ≫ ρh²/μ: a slumping glob tangled in a few dozen
+    // steps at the demo's Δt), and on filaments the whole membrane stress is (the explicit
+    // half of the Trouton stress let a held thread of stiff paint flow backwards).
+    let w = &frame.volumes.w;
     let inc = &sim.topology.incidence;
     let mut u_star = u_old.clone();
-    let has_codim = !sim.complex.tris.is_empty() || !sim.complex.segs.is_empty();
-    let grads = if has_codim {
+    let sheets = !sim.complex.tris.is_empty();
+    let grads = if sheets {
         velocity_gradients(&frame.gn, &u_old, w)
     } else {
         Vec::new()
     };
-    for i in (0..p.len()).filter(|_| has_codim) {
+    for i in (0..p.len()).filter(|&i| sheets && inc.codimension(i) == 1) {
         let mu = sim.viscosity[i];
-        // Only codimensional particles: in a tet, ∇·(μ∇uᵀ) = μ∇(∇·u) + ∇uᵀ∇μ, whose first
-        // part the projection removes and whose second we neglect; explicit, it is unstable
-        // for Δt ≫ ρh²/μ (a slumping glob tangled in a few dozen steps at the demo's Δt).
-        // On sheets and filaments it carries half of the membrane stress (Trouton) and is
-        // kept.
-        if mu == 0.0 || inc.codimension(i) == 0 {
+        if mu == 0.0 {
             continue;
         }
         let (ds, cs) = frame.gn.row(i);
@@ -287,9 +306,17 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
             }
         }
     }
+    let u_star = &u_star;
 
-    // Implicit part (see `ops::viscous_stress`): the full symmetric stress in tets, Eq. 6's
-    // component-wise operator on sheets and filaments, one coupled solve on 3 × DOFs.
+    // Implicit part, one coupled solve on 3 × DOFs (`ops::viscous_stress`): the symmetric
+    // stress in tets, Eq. 6's component-wise operator on sheets, the whole membrane stress
+    // (with its viscous pressure) on filaments.
+    let membrane: Vec<f64> = (0..p.len())
+        .map(|i| match inc.codimension(i) {
+            2 => FILAMENT_MEMBRANE_FACTOR,
+            _ => 0.0,
+        })
+        .collect();
     let metric = frame.diffusion_metric(&sim.complex, &sim.viscosity, Some(&sim.tet_viscosity));
     let np = sim.complex.particles.len();
     let codim_metric: Vec<f64> = metric[..np].iter().map(|m| dt * m).collect();
@@ -308,6 +335,7 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
         None => wd.to_vec(),
     };
     let (walls, wall_rhs) = walls(sim, &wd_drag, &rho_dof, dt);
+    let holds = holds(sim, frame, &fixed);
     let nm = assemble_viscosity_system(
         &sim.complex,
         &frame.geometry,
@@ -316,6 +344,7 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
         &wd_drag,
         &tet_coef,
         &codim_metric,
+        &membrane,
         &fixed,
         &walls,
     )
@@ -360,6 +389,26 @@ pub fn apply_viscosity(sim: &mut Simulation, frame: &Frame, dt: f64) -> Result<(
             .to_particles(&mut comp, &u_old[k], &u_new[k], flip);
         for (v, c) in pm.v.iter_mut().zip(comp) {
             v[k] = c;
+        }
+    }
+    // Next to a held particle the DOFs' velocity replaces the particles' (PIC): the hold
+    // resets a held particle's velocity every step, a change the DOFs cannot represent,
+    // and FLIP would carry it into its neighbours as a velocity the solves never see (a
+    // thread of stiff paint held at one end crept at 30 times its flow rate there).
+    for &i in &holds {
+        for &(d, _) in frame.transfer.particle_weights(i) {
+            for &j in frame.transfer.dof_particles(d as usize) {
+                let j = j as usize;
+                pm.v[j] = frame
+                    .transfer
+                    .particle_weights(j)
+                    .iter()
+                    .map(|&(e, w)| {
+                        let e = e as usize;
+                        w * DVec3::new(u_new[0][e], u_new[1][e], u_new[2][e])
+                    })
+                    .sum();
+            }
         }
     }
     for (i, c) in sim.contact.iter().enumerate() {

@@ -5,6 +5,7 @@
 pub mod common;
 pub mod film;
 pub mod friction;
+pub mod friction_hold;
 pub mod heat;
 pub mod huppert;
 pub mod pour_codims;
@@ -134,5 +135,9 @@ pub const CASES: &[Case] = &[
     Case {
         name: "friction-slide-stick",
         run: friction::case,
+    },
+    Case {
+        name: "friction-hold",
+        run: friction_hold::case,
     },
 ];

@@ -350,12 +350,6 @@ fn time_must_not_go_backwards() {
         "bad.json: events[2].samples[17].t: time goes backwards (0.52 s after 0.61 s at \
          samples[16])"
     );
-    fails(
-        "/events/2/samples/1/t",
-        Some(json!(0.1)),
-        "bad.json: events[2].samples[1].t: time repeats (0.1 s, as at samples[0]); sample \
-         times must increase strictly",
-    );
     // Across events: the second stroke starts before the wait after the first one ends.
     fails(
         "/events/6/samples/0/t",

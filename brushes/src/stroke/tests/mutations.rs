@@ -33,25 +33,25 @@ const TOKENS: &[&str] = &[
 
 fn mutate(r: &mut Rng, text: &str) -> String {
     let mut s = text.to_string();
-    for _ in 0..1 + r.next() % 4 {
+    for _ in 0..1 + r.next_u64() % 4 {
         let len = s.len();
         let at = |r: &mut Rng, s: &str| {
-            let mut i = (r.next() % (s.len() as u64 + 1)) as usize;
+            let mut i = (r.next_u64() % (s.len() as u64 + 1)) as usize;
             while !s.is_char_boundary(i) {
                 i -= 1;
             }
             i
         };
-        match r.next() % 4 {
+        match r.next_u64() % 4 {
             0 if len > 0 => {
                 let i = at(r, &s);
-                let j = (i + 1 + (r.next() % 8) as usize).min(len);
+                let j = (i + 1 + (r.next_u64() % 8) as usize).min(len);
                 let j = (j..=len).find(|&j| s.is_char_boundary(j)).unwrap_or(len);
                 s.replace_range(i..j, "");
             }
             1 => {
                 let i = at(r, &s);
-                s.insert_str(i, TOKENS[(r.next() % TOKENS.len() as u64) as usize]);
+                s.insert_str(i, TOKENS[(r.next_u64() % TOKENS.len() as u64) as usize]);
             }
             2 => {
                 let i = at(r, &s);
@@ -64,8 +64,8 @@ fn mutate(r: &mut Rng, text: &str) -> String {
                     .map(|m| m.0)
                     .collect();
                 if !digits.is_empty() {
-                    let i = digits[(r.next() % digits.len() as u64) as usize];
-                    let d = (b'0' + (r.next() % 10) as u8) as char;
+                    let i = digits[(r.next_u64() % digits.len() as u64) as usize];
+                    let d = (b'0' + (r.next_u64() % 10) as u8) as char;
                     s.replace_range(i..i + 1, &d.to_string());
                 }
             }

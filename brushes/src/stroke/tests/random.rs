@@ -1,4 +1,4 @@
-//! Seeded random valid stroke files for property-style tests (SplitMix64, no `rand`).
+//! Seeded random valid stroke files for property-style tests (`crate::rng`).
 
 use serde_json::{Map, Value, json};
 
@@ -9,47 +9,13 @@ use crate::stroke::{
 use furrow_core::scene::canvas_paint::CanvasPaint;
 use furrow_core::scene::spec::MaterialSpec;
 
-/// SplitMix64 (Steele, Lea, Flood 2014).
-pub(super) struct Rng(u64);
+pub(super) use crate::rng::Rng;
 
-impl Rng {
-    pub(super) fn new(seed: u64) -> Rng {
-        Rng(seed)
-    }
+trait CanvasPoint {
+    fn point(&mut self, c: &Canvas) -> [f64; 2];
+}
 
-    pub(super) fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1) with all 53 mantissa bits random.
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in [lo, hi).
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    /// Log-uniform in [lo, hi) (lo > 0): spreads over magnitudes.
-    fn magnitude(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + (hi.ln() - lo.ln()) * self.unit())
-            .exp()
-            .clamp(lo, hi)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-
-    fn coin(&mut self) -> bool {
-        self.next() & 1 == 1
-    }
-
+impl CanvasPoint for Rng {
     fn point(&mut self, c: &Canvas) -> [f64; 2] {
         [self.range(0.0, c.width), self.range(0.0, c.height)]
     }
@@ -70,7 +36,7 @@ fn pigments(r: &mut Rng, names: &[String]) -> Pigments {
 fn json_value(r: &mut Rng, depth: usize) -> Value {
     match r.below(if depth == 0 { 4 } else { 6 }) {
         0 => json!(r.range(-1e3, 1e3)),
-        1 => json!(r.next() >> r.below(64)),
+        1 => json!(r.next_u64() >> r.below(64)),
         2 => json!(r.coin()),
         3 => json!(format!("s{}", r.below(1000))),
         4 => Value::Array((0..r.below(4)).map(|_| json_value(r, depth - 1)).collect()),
@@ -248,7 +214,7 @@ pub(super) fn file(seed: u64) -> StrokeFile {
         simulation,
         materials,
         paint_material,
-        seed: r.next(),
+        seed: r.next_u64(),
         pigments: pigment_names,
         brushes,
         events: Vec::new(),

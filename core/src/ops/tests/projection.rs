@@ -42,43 +42,61 @@ pub(super) fn momentum(m: &[f64], v: &[DVec3]) -> DVec3 {
 }
 
 #[test]
-pub(super) fn filament_projection_incompressible_gives_uniform_velocity() {
-    // Huge μ: C = ρ W_D/(Δt μ) = 1e-14 ≪ A ~ 3, the literal incompressible reading.
-    let (before, after, mass) = filament_projection(1e20);
-    let dir = before[1];
-    let mut worst = 0.0f64;
-    for v in &after {
-        worst = worst.max((*v - dir).length());
-    }
-    assert!(
-        worst <= 1e-10,
-        "projected filament velocities {after:?}, expected (1,1,1) along the filament \
-         (error {worst:e}, tolerance 1e-10)"
+pub(super) fn stiff_filament_viscosity_gives_uniform_velocity() {
+    // Huge μ: the filament's whole membrane stress is in the viscosity solve (its viscous
+    // pressure included), so a stretched thread of stiff paint moves as a rigid body.
+    let mut c = common::complex(Domain::OPEN);
+    let dir = DVec3::new(0.6, 0.0, 0.8);
+    build::add_filament(
+        &mut c,
+        &[DVec3::ZERO, 2.0 * dir],
+        2,
+        (4.0 / PI).sqrt(),
+        false,
+        attr(1.0),
     );
+    for (k, v) in c.particles.v.iter_mut().enumerate() {
+        *v = k as f64 * dir;
+    }
+    let mu = 1e12;
+    let mut sim = common::simulation(c, newtonian(mu, RHO, 0.0), vec![], common::settings(DT));
+    sim.viscosity = vec![mu; 3];
+    // PIC: the particles take the DOFs' velocity (FLIP would keep the part of (0, 1, 2) that
+    // two segment DOFs cannot represent).
+    sim.settings.flip = 0.0;
+    let before = sim.complex.particles.v.clone();
+    let frame = sim.measure().unwrap();
+    crate::step::viscosity::apply_viscosity(&mut sim, &frame, DT).unwrap();
+    let after = sim.complex.particles.v.clone();
+    let mass = sim.complex.particles.mass.clone();
     let (p0, p1) = (momentum(&mass, &before), momentum(&mass, &after));
+    let uniform = p0 / mass.iter().sum::<f64>();
+    let worst = after
+        .iter()
+        .map(|v| (*v - uniform).length())
+        .fold(0.0f64, f64::max);
     assert!(
-        (p1 - p0).length() <= 1e-12 * p0.length(),
+        worst <= 1e-6 * uniform.length(),
+        "viscous filament velocities {after:?}, expected uniform {uniform:?} (error {worst:e})"
+    );
+    assert!(
+        (p1 - p0).length() <= 1e-10 * p0.length(),
         "momentum {p0:?} → {p1:?}"
     );
 }
 
 #[test]
-pub(super) fn filament_projection_intermediate_viscosity_matches_hand_solution() {
-    // With C on the diagonal, (C + A) q = Gᵀv gives q = −a/(C + 2a) on both segments and
-    // v = (2a/(C+2a), 1, 2 − 2a/(C+2a)). μ = ρ/(2Δt) makes C = ρ W_D/(Δt μ) = 2a (a = 1):
-    // v = (1/2, 1, 3/2).
-    let (before, after, mass) = filament_projection(RHO / (2.0 * DT));
-    let dir = before[1];
-    let expect = [0.5, 1.0, 1.5];
-    for (k, v) in after.iter().enumerate() {
-        assert!(
-            (*v - expect[k] * dir).length() <= 1e-10,
-            "particle {k}: {v:?}, expected {} along the filament",
-            expect[k]
+pub(super) fn the_projection_leaves_a_viscous_filament_to_the_viscosity_solve() {
+    // Segment DOFs carry no pressure: the projection does not resist stretching at any
+    // viscosity (it used to carry the filament's viscous pressure, a second stiff solve
+    // after the viscosity's whose splitting error reversed a held thread's flow).
+    for mu in [RHO / (2.0 * DT), 1e20] {
+        let (before, after, _) = filament_projection(mu);
+        assert_eq!(
+            before, after,
+            "μ = {mu}: the projection moved a free filament"
         );
     }
-    let (p0, p1) = (momentum(&mass, &before), momentum(&mass, &after));
-    assert!((p1 - p0).length() <= 1e-12 * p0.length());
 }
 
 #[test]
