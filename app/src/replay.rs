@@ -252,12 +252,21 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
         Ok(())
     };
     png_frame(&replay, 0)?;
+    let notes = |replay: &mut Replay| {
+        for note in replay.session.take_notes() {
+            if !args.quiet {
+                bar.suspend(|| eprintln!("furrow: {note}"));
+            }
+        }
+    };
+    notes(&mut replay);
     for frame in 1..=n_frames {
         let t = (frame as f64 * interval).min(end);
         replay.advance_to_with(t, |r| {
             bar.set_position((r.time() * 1e6) as u64);
             bar.set_prefix(format!("t = {:.4}/{end:.3} s", r.time()));
         })?;
+        notes(&mut replay);
         last = emit(&mut replay, frame)?;
         png_frame(&replay, frame)?;
         let p = &last.paint;

@@ -17,7 +17,7 @@ use rayon::prelude::*;
 use thiserror::Error;
 
 pub use layout::{Layout, Root};
-pub use preset::{BrushPreset, FiberParams, PresetError};
+pub use preset::{BrushPreset, FiberParams, PaintHold, PresetError};
 
 use crate::fiber::contact::{ContactStats, resolve_canvas};
 use crate::fiber::{Fiber, FiberEnergy, FiberError, Integrator, StepStats, integrate};

@@ -51,6 +51,39 @@ pub struct BrushPreset {
     /// Deepest the ferrule face may be pressed toward the canvas below the touching height,
     /// i.e. how much of the fiber length full pen pressure bends away (m).
     pub max_press_depth: f64,
+    /// How the brush holds, lays down and picks up paint (docs/brushes.md, "Paint on the
+    /// brush"); defaults: [`PaintHold::default`].
+    #[serde(default)]
+    pub paint: PaintHold,
+}
+
+/// How a brush holds and gives paint: each fiber carries a reservoir of paint, the brush's
+/// `capacity` shared equally; a fiber touching the canvas or paint lays down a share of what
+/// it holds per length of stroke (and per time pressed), and a fiber in wet paint fills a
+/// share of its free capacity per length of stroke (docs/brushes.md).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PaintHold {
+    /// Paint the whole brush holds when full (m³): pickup stops there (a load may exceed it).
+    pub capacity: f64,
+    /// Stroke length along which a touching fiber lays down 1 − 1/e (63 %) of its paint (m).
+    pub deposit_length: f64,
+    /// Time a touching fiber held still takes to lay down 63 % of its paint (s).
+    pub deposit_time: f64,
+    /// Stroke length along which a fiber in wet paint fills 63 % of its free capacity (m).
+    pub pickup_length: f64,
+}
+
+impl Default for PaintHold {
+    /// 20 mm³, 5 cm, 2 s, 2 cm: a round brush of medium size with oil paint.
+    fn default() -> Self {
+        PaintHold {
+            capacity: 2e-8,
+            deposit_length: 0.05,
+            deposit_time: 2.0,
+            pickup_length: 0.02,
+        }
+    }
 }
 
 /// The fiber parameters of a preset.
@@ -219,6 +252,10 @@ impl BrushPreset {
             ("fibers.density", f.density),
             ("fibers.young_modulus", f.young_modulus),
             ("max_press_depth", self.max_press_depth),
+            ("paint.capacity", self.paint.capacity),
+            ("paint.deposit_length", self.paint.deposit_length),
+            ("paint.deposit_time", self.paint.deposit_time),
+            ("paint.pickup_length", self.paint.pickup_length),
         ] {
             positive(v).map_err(|m| bad(key, m))?;
         }

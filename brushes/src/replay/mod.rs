@@ -8,8 +8,6 @@ pub mod output;
 
 use std::path::{Path, PathBuf};
 
-use glam::DVec3;
-
 use crate::brush::BrushPreset;
 use crate::driver::{BrushDriver, DriverGeometry};
 use crate::session::{self, Clock, PaintSupply, Session};
@@ -257,20 +255,19 @@ impl Replay {
                     let Event::LoadBrush(lb) = &self.file.events[ev.event] else {
                         unreachable!("the timeline names a load_brush event");
                     };
-                    self.session.load(brush, lb.clone());
+                    let lb = lb.clone();
+                    self.session.load(brush, &lb, &path)?;
                 }
                 Action::Reload { brush, load } => {
                     let Event::LoadBrush(lb) = &self.file.events[load] else {
                         unreachable!("a reload repeats a load_brush event");
                     };
-                    self.session.load(brush, lb.clone());
+                    let lb = lb.clone();
+                    self.session.load(brush, &lb, &path)?;
                 }
-                Action::StrokeStart { brush } => {
-                    let tips = self.driver.pose(ev.time);
-                    let at = tip_point(&tips, self.session.presets[brush].fibers.length);
-                    self.session.touch_down(brush, at, &path)?;
-                }
-                Action::BrushChange { .. } | Action::StrokeEnd { .. } => {}
+                Action::StrokeStart { .. }
+                | Action::BrushChange { .. }
+                | Action::StrokeEnd { .. } => {}
             }
         }
         Ok(())
@@ -294,13 +291,6 @@ fn approach(free: DtBound, gap: f64, rule: DtRule) -> DtBound {
     } else {
         DtBound::new(f64::INFINITY, rule)
     }
-}
-
-/// Where the straight bristles' tips point on the canvas for a pose: the handle axis through
-/// the ferrule point, `length` down from it, projected onto z = 0.
-fn tip_point(pose: &crate::driver::HandlePose, length: f64) -> [f64; 2] {
-    let tip = pose.position + pose.orientation * DVec3::new(0.0, 0.0, -length);
-    [tip.x, tip.y]
 }
 
 /// Loads a stroke file from disk and sets up its replay (relative paths in it resolve

@@ -10,19 +10,26 @@
 //! 3. its fiber segments become the step's capsules, and the paint advances by exactly the
 //!    same Δt (IB forces, target divergence, volume diffusion among its stages).
 //!
-//! Between steps the driver places paint, loads brushes and touches down
-//! ([`Session::place_paint`], [`Session::load`], [`Session::touch_down`]).
+//! 4. paint moves between the fibers and the canvas ([`exchange`]): touching fibers lay down
+//!    what they hold and pick up wet paint.
 //!
-//! **A loaded brush.** The coupling is one way (paper §11 leaves two-way coupling to future
-//! work), so fibers cannot hold paint. A load is therefore deposited as a glob (a half ball
-//! of its volume) on the canvas under the tips where that brush next touches down — what a
-//! loaded brush does on its first touch — and the stroke then drags it.
+//! Between steps the driver places paint and loads brushes ([`Session::place_paint`],
+//! [`Session::load`]).
+//!
+//! **A loaded brush.** The coupling of the fluid to the fibers is one way (paper §11 leaves
+//! two-way coupling to future work): paint does not push the bristles. What the brush holds
+//! is a reservoir of paint per fiber ([`reservoir`]); a load is spread over the fibers, and
+//! the exchange lays it along the stroke where fibers touch, so a stroke runs out, and a
+//! clean brush dragged through wet paint carries it into the next stroke.
 //!
 //! [`Replay`]: crate::replay::Replay
 
+mod exchange;
 mod paint;
+pub mod reservoir;
 pub mod setup;
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use furrow_core::step::{DtBound, DtRule, Simulation, StepError};
@@ -31,7 +38,9 @@ use crate::brush::{Brush, BrushError, BrushPreset, FerrulePose, PresetError};
 use crate::driver::{DriverError, HandlePose};
 use crate::stroke::{LoadBrush, StrokeError};
 
+pub use exchange::{MAX_PICKUP_FRACTION, MIN_DEPOSIT_FILM};
 pub use paint::{build_shape, shape_error};
+pub use reservoir::{Parcel, Reservoir};
 pub use setup::PIGMENT_CHANNEL;
 
 /// Why a session (or the replay that drives it) could not be set up or could not go on.
@@ -125,6 +134,25 @@ pub struct BrushStats {
     pub paint_touched: usize,
     /// Paint volume placed (m³).
     pub placed_volume: f64,
+    /// Volume (m³) that placed paint and the paint it met exchanged as they joined: placed
+    /// paint that landed on paint already there, and paint taken into a placed glob.
+    pub landed_volume: f64,
+    /// Joins between paint of two materials (the heavier's material is kept).
+    pub mixed_materials: usize,
+    /// Paint loaded onto brushes (m³).
+    pub loaded_volume: f64,
+    /// Mass of the paint loaded onto brushes (kg).
+    pub loaded_mass: f64,
+    /// Mass of the paint placed (kg).
+    pub placed_mass: f64,
+    /// Paint the fibers laid on the canvas (m³).
+    pub laid_down_volume: f64,
+    /// Paint the fibers picked up from the canvas (m³).
+    pub picked_up_volume: f64,
+    /// Canvas cells that received paint from a brush.
+    pub deposits: u64,
+    /// Paint on the brushes now, and on its way down (m³).
+    pub on_brushes_volume: f64,
 }
 
 /// A painting session in progress.
@@ -145,8 +173,16 @@ pub struct Session {
     pub name: String,
     /// Brush figures so far.
     pub brush_stats: BrushStats,
-    /// Pending loads per brush (deposited where that brush next touches down).
-    pending_load: Vec<Option<LoadBrush>>,
+    /// The paint on each brush (by index into `presets`): a reservoir per fiber.
+    pub reservoirs: Vec<Reservoir>,
+    /// Each brush's fibers' lowest particles at the end of the last step, for those that
+    /// touched (the slide of the next step is measured from there).
+    fiber_tips: Vec<Vec<Option<glam::DVec3>>>,
+    /// Paint laid down by fibers and not yet on the canvas, per canvas cell.
+    deposits: BTreeMap<[i64; 2], Parcel>,
+    /// What the session has to tell its user (paint that landed on paint), oldest first;
+    /// drained by [`Session::take_notes`].
+    notes: Vec<String>,
 }
 
 /// The ferrule pose of a handle pose.
@@ -176,6 +212,11 @@ impl Session {
             cause,
         })?;
         let n = presets.len();
+        let (pigments, materials) = (supply.pigments.len(), sim.materials.len());
+        let reservoirs = presets
+            .iter()
+            .map(|p| Reservoir::clean(p.fibers.count, pigments, materials))
+            .collect();
         Ok(Session {
             sim,
             presets,
@@ -185,8 +226,16 @@ impl Session {
             supply,
             name: name.to_string(),
             brush_stats: BrushStats::default(),
-            pending_load: vec![None; n],
+            reservoirs,
+            fiber_tips: vec![Vec::new(); n],
+            deposits: BTreeMap::new(),
+            notes: Vec::new(),
         })
+    }
+
+    /// The notes since the last call (paint that landed on paint), oldest first.
+    pub fn take_notes(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.notes)
     }
 
     /// Simulated time (s).
@@ -270,6 +319,8 @@ impl Session {
         }
         let contact = self.brush_stats.paint_touched > 0;
         self.sim.dt_log.push(dt, bound.rule, contact);
+        self.exchange_paint(dt)?;
+        self.brush_stats.on_brushes_volume = self.paint_off_canvas().volume;
         Ok(bound)
     }
 
@@ -282,29 +333,40 @@ impl Session {
             cause,
         })?;
         self.brush = (to, brush);
+        self.fiber_tips[to].clear();
         Ok(())
     }
 
-    /// Loads `brush` (it deposits the load where it next touches down).
-    pub fn load(&mut self, brush: usize, load: LoadBrush) {
-        self.pending_load[brush] = Some(load);
+    /// Loads `brush` with `load` (`path` names the event in messages): the paint is spread
+    /// over its fibers, on top of what they hold.
+    pub fn load(&mut self, brush: usize, load: &LoadBrush, path: &str) -> Result<(), SessionError> {
+        let mat = self.material_index(load.material.as_deref(), path)?;
+        let rho = self.sim.materials[mat].density;
+        let conc: Vec<f64> = self
+            .supply
+            .pigments
+            .iter()
+            .map(|p| load.pigments.get(p).copied().unwrap_or(0.0))
+            .collect();
+        let parcel = Parcel::of(rho * load.amount, rho, &conc, mat, self.sim.materials.len());
+        self.reservoirs[brush].fill(&parcel);
+        self.brush_stats.loaded_volume += parcel.volume;
+        self.brush_stats.loaded_mass += parcel.mass;
+        self.brush_stats.on_brushes_volume = self.paint_off_canvas().volume;
+        Ok(())
     }
 
-    /// `brush` touches down with its tips over canvas point `at`: a pending load is
-    /// deposited there (`path` names the event in messages). Returns the volume placed.
-    pub fn touch_down(
-        &mut self,
-        brush: usize,
-        at: [f64; 2],
-        path: &str,
-    ) -> Result<f64, SessionError> {
-        match self.pending_load[brush].take() {
-            Some(load) => {
-                let v = self.deposit_load(&load, at, path)?;
-                self.brush_stats.placed_volume += v;
-                Ok(v)
+    /// The paint off the canvas: on every brush, and laid down but not yet on the canvas.
+    pub fn paint_off_canvas(&self) -> Parcel {
+        let mut all = Parcel::empty(self.supply.pigments.len(), self.sim.materials.len());
+        for r in &self.reservoirs {
+            for f in &r.fibers {
+                all.add(f);
             }
-            None => Ok(0.0),
         }
+        for d in self.deposits.values() {
+            all.add(d);
+        }
+        all
     }
 }

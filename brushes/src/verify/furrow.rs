@@ -5,13 +5,17 @@
 //! one stroke of the `flat` preset along +x, its wide side across the stroke (twist 90°),
 //! the handle leaning 25° toward the stroke direction, pressure ramping to 0.6. Afterwards the cross-section across the stroke
 //! (sheet particles within one spacing of the line x = x_c, sorted by y) is the profile.
+//! The brush holds almost no paint (`paint.capacity` 1e-15 m³): the paper's fibers carry
+//! none, and a clean brush that fills from the layer scoops the troughs to the canvas and
+//! leaves one ridge instead of furrows (measured with the flat preset's 40 mm³: depth
+//! 99.9 %, 1 ridge).
 //! Checked:
 //! - **trough depth** `(λ0 − min λ)/λ0 ≥ 0.3` inside the brush's footprint (the error
 //!   reported is `0.3 − depth`, which must be ≤ 0);
 //! - **ridges beside the troughs**: the profile has at least two local maxima above λ0 within
 //!   the footprint and its edges (paint pushed aside piles up);
-//! - **paint mass exact** (relative change ≤ 1e-12) and **volume drift** `|Σ W − Σ m/ρ|/Σ m/ρ`
-//!   ≤ 0.5 %.
+//! - **paint mass exact** (on the canvas and the brush, which picks some up; relative change
+//!   ≤ 1e-12) and **volume drift** `|Σ W − Σ m/ρ|/Σ m/ρ` ≤ 0.5 %.
 //!
 //! The quick variant (spacing 0.5 mm, 0.25 s stroke) runs in the test suite; the full one
 //! uses spacing 0.3 mm and a longer stroke.
@@ -55,7 +59,10 @@ pub fn stroke_file(quick: bool) -> String {
         "materials": [{"name": "paint", "preset": "brush-paint"}],
         "paint_material": "paint",
         "pigments": ["ultramarine"],
-        "brushes": [{"id": "flat", "preset": "flat"}],
+        // The paper's brush carries no paint: one that holds (almost) none picks none up,
+        // so the profile is the furrowing alone.
+        "brushes": [{"id": "flat", "preset": "flat",
+                     "overrides": {"paint": {"capacity": 1e-15}}}],
         "events": [
             {"type": "place_paint",
              "shape": {"kind": "layer", "min": [0.002, 0.002], "max": [layer_max, 0.018],
@@ -85,10 +92,14 @@ fn run(quick: bool) -> Result<CaseResult, String> {
     let spacing = options.spacing;
     let lambda0 = 4e-4;
     let mut replay = Replay::new(file, CASE, options).map_err(|e| e.to_string())?;
-    let m0 = replay.session.sim.complex.particles.total_mass();
+    // The paint on the canvas and on the brush (which picks some up).
+    let all_paint = |r: &Replay| {
+        r.session.sim.complex.particles.total_mass() + r.session.paint_off_canvas().mass
+    };
+    let m0 = all_paint(&replay);
     let end = replay.duration();
     replay.advance_to(end).map_err(|e| e.to_string())?;
-    let m1 = replay.session.sim.complex.particles.total_mass();
+    let m1 = all_paint(&replay);
     let mass_err = (m1 - m0).abs() / m0;
     let vol = replay.session.sim.volume().map_err(|e| e.to_string())?;
     let p = &replay.session.sim.complex.particles;

@@ -9,8 +9,9 @@
 //! to 30°, and waits. It replays to the end of the file.
 //!
 //! **Checks**, per session: the replay ends without an error; the mass on the canvas equals
-//! the mass placed to 1e-12 (relative; remeshing and placement move mass exactly); the
-//! volume Σ W_n stays within 0.5 % of the volume the mass fills, Σ m/ρ. A failure names the
+//! what was put there (placed, laid down, less what brushes picked up), and the mass on the
+//! canvas and the brushes together the mass placed and loaded, to 1e-12 (relative;
+//! remeshing, placement and the brush exchange move mass exactly); the volume Σ W_n stays within 0.5 % of the volume the mass fills, Σ m/ρ. A failure names the
 //! seed, which regenerates the session (`session(seed, duration)`), and its Δt figures.
 //!
 //! Quick: 1 session of 0.05 s; full: 50 sessions of 2 s.
@@ -211,16 +212,20 @@ fn run(seed: u64, duration: f64) -> Result<Outcome, String> {
         Replay::new(file, &name, ReplayOptions::default()).map_err(|e| e.to_string())?;
     let end = replay.duration();
     replay.advance_to(end).map_err(|e| e.to_string())?;
+    let off_canvas = replay.session.paint_off_canvas().mass;
+    let given = replay.session.brush_stats.placed_mass + replay.session.brush_stats.loaded_mass;
     let sim = &mut replay.session.sim;
     let volume = sim.volume().map_err(|e| e.to_string())?;
     let p = &sim.complex.particles;
     let expect = sim.initial_mass + sim.emitted_mass;
+    // The paint on the canvas and on the brushes is all the paint placed and loaded.
+    let all_error = (p.total_mass() + off_canvas - sim.initial_mass - given).abs() / given;
     let mass_volume: f64 = p.mass.iter().zip(&p.density).map(|(m, r)| m / r).sum();
     let dt = sim.dt_log.summary();
     Ok(Outcome {
         particles: p.len(),
         steps: sim.step_index,
-        mass_error: (p.total_mass() - expect).abs() / expect,
+        mass_error: ((p.total_mass() - expect).abs() / expect).max(all_error),
         volume_drift: (volume - mass_volume).abs() / mass_volume,
         min_dt: dt.min,
         median_dt: dt.median,

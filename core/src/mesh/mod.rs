@@ -40,6 +40,7 @@ pub mod collapse_edge;
 pub mod editor;
 pub mod flip_tets;
 pub mod invariants;
+pub mod land_paint;
 pub mod length_scale;
 pub mod quality;
 pub mod remove_sliver;

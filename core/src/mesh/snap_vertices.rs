@@ -5,8 +5,10 @@
 //!
 //! The merged particle takes the mass sum and mass-weighted momentum (exact) and sits at the
 //! mass-weighted position, or at one of the two positions if the mean would invert or spoil a
-//! tet. A snap that would duplicate a tet is refused; duplicate or no-longer-maximal triangles
-//! and segments it creates are removed by the cleanup that follows.
+//! tet, or turn over, spoil or fold a free triangle ([`FOLD_DEG`]) or shrink a segment to
+//! nothing; a snap that would duplicate a tet, or that no position makes sound, is refused.
+//! Duplicate or no-longer-maximal triangles and segments it creates are removed by the
+//! cleanup that follows.
 //!
 //! A snap changes the measured volume Σ W_n: closing a gap between two surfaces moves each
 //! vertex out of its own volume (the pour's landing stream gained about one particle's
@@ -21,7 +23,7 @@
 use glam::DVec3;
 
 use super::editor::MeshEditor;
-use super::quality::tet_quality;
+use super::quality::{tet_quality, tri_quality};
 use super::restore_volume::{restore_measured_volume, volume_excess};
 use super::spatial_hash::close_pairs;
 
@@ -120,7 +122,10 @@ pub fn try_snap(ed: &mut MeshEditor, i: u32, j: u32, min_quality: f64) -> bool {
         }
         true
     };
-    let Some(x) = candidates.into_iter().find(|&x| valid(ed, x)) else {
+    let Some(x) = candidates
+        .into_iter()
+        .find(|&x| valid(ed, x) && lower_valid(ed, i, j, x, min_quality))
+    else {
         return false;
     };
     // Densities before, so the merged particle and its neighbours keep them.
@@ -163,6 +168,88 @@ pub fn try_snap(ed: &mut MeshEditor, i: u32, j: u32, min_quality: f64) -> bool {
     ed.rebalance(&densities);
     true
 }
+
+/// Whether merging `j` into `i` at `x` keeps the free triangles and segments around them
+/// sound: no triangle turns over or degenerates (quality below half of `min(min_quality,
+/// before)`), none duplicates another, no segment shrinks to nothing, and no two triangles
+/// that then share an edge at the merged vertex lie folded onto each other (on one side of
+/// that edge within [`FOLD_DEG`]) — the zipped fold two overlapping sheets make.
+fn lower_valid(ed: &MeshEditor, i: u32, j: u32, x: DVec3, min_quality: f64) -> bool {
+    let xi = ed.x(i);
+    let m = ed.metric;
+    let before = |v: u32| xi + ed.edge(i, v);
+    let after = |v: u32| if v == i || v == j { x } else { before(v) };
+    let mut tris: Vec<[u32; 3]> = Vec::new();
+    for &f in ed.tris_of(i).iter().chain(ed.tris_of(j)) {
+        let ff = ed.complex.tris[f as usize];
+        if ff.contains(&i) && ff.contains(&j) {
+            continue;
+        }
+        let old = ff.map(before);
+        let new = ff.map(after);
+        let n_old = (old[1] - old[0]).cross(old[2] - old[0]);
+        let n_new = (new[1] - new[0]).cross(new[2] - new[0]);
+        if !(n_old.dot(n_new) > 0.0)
+            || tri_quality(new.map(|p| m * p))
+                < 0.5 * min_quality.min(tri_quality(old.map(|p| m * p)))
+        {
+            return false;
+        }
+        let merged = ff.map(|v| if v == j { i } else { v });
+        let mut key = merged;
+        key.sort_unstable();
+        if tris.iter().any(|t| {
+            let mut k = *t;
+            k.sort_unstable();
+            k == key
+        }) {
+            continue;
+        }
+        tris.push(merged);
+    }
+    for &s in ed.segs_of(i).iter().chain(ed.segs_of(j)) {
+        let ss = ed.complex.segs[s as usize];
+        if ss.contains(&i) && ss.contains(&j) {
+            continue;
+        }
+        let o = if ss[0] == i || ss[0] == j {
+            ss[1]
+        } else {
+            ss[0]
+        };
+        if !((after(o) - x).length() > 0.0) {
+            return false;
+        }
+    }
+    // Pairs of triangles at the merged vertex sharing an edge (i, v).
+    let cos_fold = FOLD_DEG.to_radians().cos();
+    for (a, ta) in tris.iter().enumerate() {
+        for tb in &tris[a + 1..] {
+            for &v in ta.iter().filter(|&&v| v != i && tb.contains(&v)) {
+                let third = |t: &[u32; 3]| {
+                    *t.iter()
+                        .find(|&&w| w != i && w != v)
+                        .expect("three vertices")
+                };
+                let e = (after(v) - x).normalize_or_zero();
+                let side = |w: u32| {
+                    let d = after(w) - x;
+                    d - e * d.dot(e)
+                };
+                let (da, db) = (side(third(ta)), side(third(tb)));
+                let (la, lb) = (da.length(), db.length());
+                if la > 0.0 && lb > 0.0 && da.dot(db) > cos_fold * la * lb {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Two free triangles sharing an edge whose third vertices lie within this angle (degrees)
+/// of each other about that edge are folded onto each other.
+pub const FOLD_DEG: f64 = 20.0;
 
 /// Σ (W_n − m/ρ) over the live particles of `group` and `extra` (each counted once).
 fn volume_error(ed: &MeshEditor, group: &[u32], extra: &[u32]) -> f64 {

@@ -17,6 +17,7 @@ pub mod kinematics;
 mod measure;
 pub mod pressure;
 mod remesh_stage;
+pub use remesh_stage::MAX_TAKEN_FRACTION;
 pub mod settings;
 pub mod solver;
 pub mod stats;

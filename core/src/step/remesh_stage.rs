@@ -5,16 +5,25 @@ use crate::complex::Complex;
 use crate::complex::Incidence;
 use crate::complex::mutation::{Lineage, Parents};
 use crate::contact::ContactState;
+use crate::mesh::land_paint::{LandingReport, land_paint};
 use crate::mesh::{RemeshReport, Surroundings};
 
 use super::{Simulation, StepError};
 
+/// Most of its mass a particle may give in one [`Simulation::take_material`].
+pub const MAX_TAKEN_FRACTION: f64 = 0.5;
+
 impl Simulation {
     /// Adds fluid from outside the time step (paint placed on the canvas between strokes):
-    /// `add` may only append particles and elements. The new particles have no parents;
-    /// caches, topology and the stage plan follow; the added mass is counted in
-    /// [`Simulation::emitted_mass`]. An invalid result is an error and nothing is kept.
-    pub fn add_material<R>(&mut self, add: impl FnOnce(&mut Complex) -> R) -> Result<R, StepError> {
+    /// `add` may only append particles and elements. Paint added where paint already lies
+    /// joins it ([`crate::mesh::land_paint`]): what lands is reported, and all paint stays
+    /// one complex without overlapping volumes. Caches, topology and the stage plan follow;
+    /// the added mass is counted in [`Simulation::emitted_mass`]. An invalid result is an
+    /// error and nothing is kept.
+    pub fn add_material<R>(
+        &mut self,
+        add: impl FnOnce(&mut Complex) -> R,
+    ) -> Result<(R, LandingReport), StepError> {
         let n0 = self.complex.particles.len();
         let m0 = self.complex.particles.total_mass();
         let mut complex = self.complex.clone();
@@ -33,17 +42,60 @@ impl Simulation {
             return Err(invalid("added material changed existing elements".into()));
         }
         complex.validate().map_err(|e| invalid(e.to_string()))?;
+        let n1 = complex.particles.len();
+        let added = complex.particles.total_mass() - m0;
+        let (complex, lin, report) = land_paint(complex, n0);
+        complex.validate().map_err(|e| {
+            invalid(format!(
+                "after the new paint joined the paint under it: {e}"
+            ))
+        })?;
         self.complex = complex;
-        let n1 = self.complex.particles.len();
-        self.emitted_mass += self.complex.particles.total_mass() - m0;
+        self.emitted_mass += added;
+        // The new particles have no parents; then the landing's mixes.
+        self.viscosity.resize(n1, 0.0);
+        self.shear_rate.resize(n1, 0.0);
         if self.track_lineage {
             self.lineage
                 .parents
                 .extend((n0..n1).map(|_| Parents::Mixed(Vec::new())));
         }
+        self.follow_renumbered(&lin, n1);
         self.topology_changed();
         self.replan();
-        Ok(out)
+        Ok((out, report))
+    }
+
+    /// Takes paint off the canvas between steps (a brush picking it up): particle `i` of
+    /// each `(i, kg)` loses that much mass, at most [`MAX_TAKEN_FRACTION`] of what it has;
+    /// it keeps its velocity and intensive attributes (pigment concentrations), so the
+    /// pigment taken is its concentration times the mass. Sheet and filament particles thin
+    /// (the thickness update reads the mass), tets shrink through the projection's volume
+    /// correction. The mass taken is subtracted from [`Simulation::emitted_mass`]. A bad
+    /// amount is an error and nothing is taken.
+    pub fn take_material(&mut self, taken: &[(usize, f64)]) -> Result<(), StepError> {
+        let p = &self.complex.particles;
+        for &(i, kg) in taken {
+            let ok =
+                i < p.len() && kg.is_finite() && kg >= 0.0 && kg <= MAX_TAKEN_FRACTION * p.mass[i];
+            if !ok {
+                return Err(StepError::Geometry {
+                    step: self.step_index,
+                    time: self.time,
+                    stage: "take material",
+                    what: format!(
+                        "cannot take {kg:e} kg from particle {i} (of {}, mass {:e} kg)",
+                        p.len(),
+                        p.mass.get(i).copied().unwrap_or(f64::NAN)
+                    ),
+                });
+            }
+        }
+        for &(i, kg) in taken {
+            self.complex.particles.mass[i] -= kg;
+            self.emitted_mass -= kg;
+        }
+        Ok(())
     }
 
     /// The lineage since the last call (and restarts it): every particle's parents among
@@ -101,21 +153,7 @@ impl Simulation {
             self.remesh_report += rep;
             if rep.changed() {
                 changed = true;
-                self.follow(&lin);
-                // Sources keep joining to their newest layer only if remeshing left every
-                // particle of it unmixed; otherwise they start a new piece.
-                let mut map = vec![u32::MAX; n1];
-                for (k, p) in lin.parents.iter().enumerate() {
-                    if let Parents::Itself(i) = p {
-                        map[*i as usize] = k as u32;
-                    }
-                }
-                for src in &mut self.sources {
-                    src.remap(&map);
-                }
-                if self.track_lineage {
-                    self.lineage = lin.compose(&self.lineage);
-                }
+                self.follow_renumbered(&lin, n1);
             }
         }
         if changed {
@@ -130,6 +168,25 @@ impl Simulation {
             }
         }
         Ok(())
+    }
+
+    /// [`Simulation::follow`], and the sources and the lineage follow the renumbering of
+    /// `lin` (whose parents index `n` particles): sources keep joining to their newest layer
+    /// only if every particle of it is unmixed; otherwise they start a new piece.
+    fn follow_renumbered(&mut self, lin: &Lineage, n: usize) {
+        self.follow(lin);
+        let mut map = vec![u32::MAX; n];
+        for (k, p) in lin.parents.iter().enumerate() {
+            if let Parents::Itself(i) = p {
+                map[*i as usize] = k as u32;
+            }
+        }
+        for src in &mut self.sources {
+            src.remap(&map);
+        }
+        if self.track_lineage {
+            self.lineage = lin.compose(&self.lineage);
+        }
     }
 
     /// Carries the per-particle caches through a remesh: mass-weighted blends of the
