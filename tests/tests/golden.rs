@@ -73,6 +73,30 @@ const CASES: &[Case] = &[
         mean: 0.01,
         p99: 0.1,
     },
+    // The painting corpus: three glazes of three pigments, one body where they overlap.
+    Case {
+        name: "glaze",
+        strokes: "assets/strokes/glaze.json",
+        args: COARSE,
+        mean: 0.01,
+        p99: 0.1,
+    },
+    // Wet on wet: a white-loaded flat brush blends a yellow and a blue layer at their seam.
+    Case {
+        name: "wet-on-wet",
+        strokes: "assets/strokes/wet-on-wet.json",
+        args: COARSE,
+        mean: 0.01,
+        p99: 0.1,
+    },
+    // A loaded round brush writes "hi".
+    Case {
+        name: "round-word",
+        strokes: "assets/strokes/round-word.json",
+        args: COARSE,
+        mean: 0.01,
+        p99: 0.1,
+    },
     // The embedded demo (two painted shapes, a flat-brush drag, a round-brush dab), dry paint
     // on a woven canvas, at the default spacing.
     Case {
@@ -188,8 +212,23 @@ fn golden_letters_drag() {
 }
 
 #[test]
-fn golden_demo_dry_weave() {
+fn golden_glaze() {
     run_case(&CASES[5]);
+}
+
+#[test]
+fn golden_wet_on_wet() {
+    run_case(&CASES[6]);
+}
+
+#[test]
+fn golden_round_word() {
+    run_case(&CASES[7]);
+}
+
+#[test]
+fn golden_demo_dry_weave() {
+    run_case(&CASES[8]);
 }
 
 /// Issue 5: "one stroke file gives byte-identical PNGs across two runs and across
