@@ -97,6 +97,7 @@ struct Report {
     solvers: Vec<SolverRow>,
     stages: Vec<StageRow>,
     replay: Vec<ReplayRow>,
+    corpus: Vec<crate::bench_corpus::CorpusRow>,
 }
 
 /// Replay throughput of the embedded demo: simulation steps/s over the whole file, then the
@@ -495,6 +496,7 @@ pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
     }
     if want("replay") {
         replay_throughput(&mut report.replay)?;
+        crate::bench_corpus::corpus_rows(quick, &mut report.corpus)?;
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -570,6 +572,7 @@ pub fn run(json: bool, quick: bool, only: Option<&str>) -> Result<ExitCode> {
         }
         println!();
     }
+    crate::bench_corpus::print(&report.corpus);
     if !report.stages.is_empty() {
         println!("## Stage breakdown\n");
         println!("| scene | stage | seconds/step | share |");

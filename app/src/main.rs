@@ -11,6 +11,7 @@
 //! - `furrow bench [--json]`: work–precision tables, solver and stage timings.
 
 mod bench;
+mod bench_corpus;
 mod replay;
 mod simulate;
 mod verify;
