@@ -86,12 +86,7 @@ pub fn corpus_rows(quick: bool, out: &mut Vec<CorpusRow>) -> Result<()> {
             dt_p90: dt.p90,
             dt_median_contact: dt.median_contact,
             dt_median_free: dt.median_free,
-            bound_by: dt
-                .by_rule
-                .iter()
-                .map(|(r, n)| format!("{r} {n}"))
-                .collect::<Vec<_>>()
-                .join(", "),
+            bound_by: dt.by_rule_text(),
             wall_seconds: wall,
             wall_per_simulated_second: wall / end,
         });

@@ -311,7 +311,6 @@ pub fn run(args: ReplayArgs) -> Result<ExitCode> {
 fn dt_line(d: &furrow_core::step::DtSummary) -> String {
     let ms = |v: f64| format!("{:.3} ms", v * 1e3);
     let median_of = |v: Option<f64>| v.map_or("-".to_string(), ms);
-    let rules: Vec<String> = d.by_rule.iter().map(|(r, n)| format!("{r} {n}")).collect();
     format!(
         "{} steps, Δt min {} median {} max {} (median {} with the brush in paint, {} without); bound by {}",
         d.steps,
@@ -320,6 +319,6 @@ fn dt_line(d: &furrow_core::step::DtSummary) -> String {
         ms(d.max),
         median_of(d.median_contact),
         median_of(d.median_free),
-        rules.join(", ")
+        d.by_rule_text()
     )
 }

@@ -229,12 +229,7 @@ fn run(seed: u64, duration: f64) -> Result<Outcome, String> {
         volume_drift: (volume - mass_volume).abs() / mass_volume,
         min_dt: dt.min,
         median_dt: dt.median,
-        by_rule: dt
-            .by_rule
-            .iter()
-            .map(|(r, n)| format!("{r} {n}"))
-            .collect::<Vec<_>>()
-            .join(", "),
+        by_rule: dt.by_rule_text(),
         duration: end,
     })
 }

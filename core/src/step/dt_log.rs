@@ -115,6 +115,17 @@ pub struct DtSummary {
     pub by_rule: BTreeMap<&'static str, usize>,
 }
 
+impl DtSummary {
+    /// The steps per binding rule as text: `"max_dt 334, paint_cfl 24"`.
+    pub fn by_rule_text(&self) -> String {
+        self.by_rule
+            .iter()
+            .map(|(r, n)| format!("{r} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// The `q`-quantile (0 ≤ q ≤ 1) of sorted values, nearest rank; 0 for none.
 fn quantile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
