@@ -32,7 +32,7 @@ use furrow_core::step::MAX_TAKEN_FRACTION;
 use glam::DVec3;
 
 use super::reservoir::Parcel;
-use super::setup::PIGMENT_CHANNEL;
+use super::setup::{pigment_channel, pigment_channel_mut};
 use super::{Session, SessionError};
 
 /// Most of its mass a paint particle gives to the brush in one step.
@@ -140,11 +140,7 @@ impl Session {
                 let share = ((1.0 - fill) * (1.0 - (-slide / hold.pickup_length).exp()))
                     .min(MAX_PICKUP_FRACTION);
                 let p = &self.sim.complex.particles;
-                let ch = p
-                    .channels
-                    .iter()
-                    .find(|c| c.name == PIGMENT_CHANNEL)
-                    .expect("a session's complex has a pigment channel");
+                let ch = pigment_channel(p);
                 let mut got = Parcel::empty(w, nm);
                 for &i in &in_paint[f] {
                     let kg = share * p.mass[i];
@@ -189,7 +185,8 @@ impl Session {
             .collect();
         let w = self.supply.pigments.len();
         let base = self.supply.base_dir.clone();
-        let (_, landing) = self.sim.add_material(|c| {
+        let (file, time) = (self.name.clone(), self.sim.time);
+        let (built, landing) = self.sim.add_material(|c| {
             for (key, parcel) in &cells {
                 let (x0, y0) = (key[0] as f64 * h, key[1] as f64 * h);
                 let shape = CanvasPaint::Layer {
@@ -205,23 +202,27 @@ impl Session {
                     temperature: 0.0,
                     length_scale: h,
                 };
-                let range = add_canvas_paint(c, &shape, 0.0, attr, h, &base)
-                    .expect("a cell of the canvas lattice is a valid layer");
+                let range = add_canvas_paint(c, &shape, 0.0, attr, h, &base).map_err(|e| {
+                    SessionError::Setup(format!(
+                        "{file}: at t = {time} s, the brush's deposit in the canvas cell at \
+                         ({x0}, {y0}) m: {e}"
+                    ))
+                })?;
                 // Exactly the parcel's mass (the sheet's masses are ρλA/3 to rounding).
                 let p = &mut c.particles;
                 let built: f64 = range.clone().map(|i| p.mass[i]).sum();
-                let conc = parcel.concentrations();
-                let ch = p
-                    .channels
-                    .iter_mut()
-                    .find(|c| c.name == PIGMENT_CHANNEL)
-                    .expect("a session's complex has a pigment channel");
-                for i in range {
+                for i in range.clone() {
                     p.mass[i] *= parcel.mass / built;
+                }
+                let conc = parcel.concentrations();
+                let ch = pigment_channel_mut(p);
+                for i in range {
                     ch.data[i * w..(i + 1) * w].copy_from_slice(&conc);
                 }
             }
+            Ok::<(), SessionError>(())
         })?;
+        built?;
         let bs = &mut self.brush_stats;
         for parcel in cells.values() {
             bs.laid_down_volume += parcel.volume;

@@ -6,7 +6,7 @@ use furrow_core::scene::build::ShapeAttributes;
 use furrow_core::scene::canvas_paint::{CanvasPaint, CanvasPaintError, add_canvas_paint};
 use glam::DVec3;
 
-use super::setup::PIGMENT_CHANNEL;
+use super::setup::pigment_channel_mut;
 use super::{PaintSupply, Session, SessionError};
 use crate::stroke::Pigments;
 
@@ -86,11 +86,7 @@ impl Session {
         let (volume, landing) = self.sim.add_material(|c| {
             let range = build_shape(supply, c, shape, attr)?;
             let p = &mut c.particles;
-            let ch = p
-                .channels
-                .iter_mut()
-                .find(|c| c.name == PIGMENT_CHANNEL)
-                .expect("a session's complex has a pigment channel");
+            let ch = pigment_channel_mut(p);
             let w = ch.width;
             for i in range.clone() {
                 ch.data[i * w..(i + 1) * w].copy_from_slice(&conc);

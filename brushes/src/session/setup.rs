@@ -21,6 +21,24 @@ use crate::stroke::StrokeFile;
 /// the file, in its order).
 pub const PIGMENT_CHANNEL: &str = "pigment";
 
+/// The pigment channel of a session's particles.
+pub fn pigment_channel(p: &furrow_core::complex::Particles) -> &furrow_core::complex::Channel {
+    p.channels
+        .iter()
+        .find(|c| c.name == PIGMENT_CHANNEL)
+        .expect("a session's complex has a pigment channel")
+}
+
+/// The pigment channel of a session's particles, to write.
+pub fn pigment_channel_mut(
+    p: &mut furrow_core::complex::Particles,
+) -> &mut furrow_core::complex::Channel {
+    p.channels
+        .iter_mut()
+        .find(|c| c.name == PIGMENT_CHANNEL)
+        .expect("a session's complex has a pigment channel")
+}
+
 /// The file's materials as simulator materials (validated by core's scene rules; errors name
 /// `materials[k].<key>`).
 pub fn materials(file: &StrokeFile, file_name: &str) -> Result<Vec<Material>, SessionError> {
